@@ -1,0 +1,30 @@
+# sandbridge_bridge: run infrastructure, scenes, verification cases and (later) the DEM/FEM coupling.
+# The only module that sees both dem/ and fem/.
+add_library(sandbridge_bridge
+  run/atomic_file.cc
+  run/phase_timer.cc
+  run/progress.cc
+  run/run_context.cc
+  input/dem_schema.cc
+  analytic/risnes.cc
+  scenes/scenes.cc
+  scenes/wellbore_parameters.cc
+  scenes/analytic_scenes.cc
+  scenes/dem_scenes.cc
+  scenes/fem_scenes.cc
+  verify/registry.cc
+  verify/analytic_cases.cc
+  verify/dem_cases.cc
+  verify/fem_cases.cc
+)
+target_include_directories(sandbridge_bridge PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(sandbridge_bridge
+  PUBLIC sandbridge_dem sandbridge_fem sandbridge_dealii nlohmann_json::nlohmann_json
+  PRIVATE sandbridge_warnings)
+find_program(SANDBRIDGE_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT SANDBRIDGE_DEBIAN_PYTHON)
+  set(SANDBRIDGE_DEBIAN_PYTHON python3)
+endif()
+target_compile_definitions(sandbridge_bridge PRIVATE
+  SANDBRIDGE_PLOT_SCRIPT="${PROJECT_SOURCE_DIR}/apps/plot/plot.py"
+  SANDBRIDGE_PYTHON="${SANDBRIDGE_DEBIAN_PYTHON}")

@@ -1,0 +1,140 @@
+#include "bridge/run/run_context.h"
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <sstream>
+
+#include "bridge/run/atomic_file.h"
+
+#ifndef SANDBRIDGE_PLOT_SCRIPT
+#define SANDBRIDGE_PLOT_SCRIPT "apps/plot/plot.py"
+#endif
+#ifndef SANDBRIDGE_PYTHON
+#define SANDBRIDGE_PYTHON "python3"
+#endif
+
+namespace sandbridge::bridge {
+
+namespace {
+// The log is written under a temporary name and renamed when the run finishes, so a log.txt
+// always belongs to a run that ended (a killed run leaves log.txt.partial).
+const char* const partial_log_name = "log.txt.partial";
+
+std::string format_number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+std::string shell_quote(const std::string& text) {
+  std::string quoted = "'";
+  for (char c : text) quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+}  // namespace
+
+std::string CsvTable::to_string() const {
+  std::ostringstream out;
+  for (std::size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
+  out << "\n";
+  for (const auto& row : rows) {
+    if (row.size() != columns.size())
+      throw std::logic_error("CsvTable: a row has " + std::to_string(row.size()) +
+                             " values for " + std::to_string(columns.size()) + " columns");
+    for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << format_number(row[i]);
+    out << "\n";
+  }
+  return out.str();
+}
+
+RunContext::RunContext(std::filesystem::path output_dir, bool quiet)
+    : output_dir_(std::move(output_dir)), quiet_(quiet), start_(std::chrono::steady_clock::now()) {
+  std::filesystem::create_directories(output_dir_ / "plots");
+  log_stream_.open(output_dir_ / partial_log_name);
+  if (!log_stream_)
+    throw std::runtime_error("cannot create the log in '" + output_dir_.string() + "'");
+}
+
+RunContext::~RunContext() {
+  if (!finished_) log_stream_.close();  // leaves log.txt.partial: the run did not end
+}
+
+double RunContext::elapsed_seconds() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+void RunContext::log(const std::string& message) {
+  char stamp[32];
+  std::snprintf(stamp, sizeof stamp, "[%9.3f s] ", elapsed_seconds());
+  log_stream_ << stamp << message << "\n";
+  log_stream_.flush();
+  if (!quiet_) std::cout << message << std::endl;
+}
+
+Progress RunContext::progress(const std::string& label, const std::string& unit, long total) {
+  return Progress(label, unit, total, [this](const std::string& line) { log(line); });
+}
+
+void RunContext::write_text(const std::string& relative_path, const std::string& content) {
+  const auto path = output_dir_ / relative_path;
+  std::filesystem::create_directories(path.parent_path());
+  write_file_atomically(path, content);
+}
+
+void RunContext::write_csv(const std::string& relative_path, const CsvTable& table) {
+  write_text(relative_path, table.to_string());
+}
+
+void RunContext::plot(const std::string& name, const PlotSpec& spec) {
+  nlohmann::json j;
+  j["title"] = spec.title;
+  j["xlabel"] = spec.xlabel;
+  j["ylabel"] = spec.ylabel;
+  j["vertical_lines"] = spec.vertical_lines;
+  j["output"] = (output_dir_ / "plots" / (name + ".png")).string();
+  for (const auto& s : spec.series)
+    j["series"].push_back({{"csv", (output_dir_ / s.csv).string()},
+                           {"x", s.x},
+                           {"y", s.y},
+                           {"label", s.label},
+                           {"style", s.style}});
+  const std::string spec_path = "plots/" + name + ".json";
+  write_text(spec_path, j.dump(2));
+
+  const char* script_override = std::getenv("SANDBRIDGE_PLOT_SCRIPT");
+  const std::string script = script_override ? script_override : SANDBRIDGE_PLOT_SCRIPT;
+  const std::string command = std::string(SANDBRIDGE_PYTHON) + " " + shell_quote(script) + " " +
+                              shell_quote((output_dir_ / spec_path).string()) + " 2>&1";
+  auto scope = timer_.scope("plots");
+  FILE* pipe = ::popen(command.c_str(), "r");
+  std::string output;
+  if (pipe) {
+    char buffer[256];
+    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+  }
+  const int status = pipe ? ::pclose(pipe) : -1;
+  if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    log("warning: plot '" + name + "' was not drawn (" + command + "): " + output);
+  else
+    log("plot: " + (output_dir_ / "plots" / (name + ".png")).string());
+}
+
+void RunContext::finish(nlohmann::json run_info) {
+  const double wall = elapsed_seconds();
+  run_info["results"] = results_;
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& row : timer_.rows()) timings[row.phase] = {{"seconds", row.seconds}, {"calls", row.calls}};
+  run_info["timings"] = timings;
+  run_info["wall_time_seconds"] = wall;
+  write_text("summary.json", run_info.dump(2) + "\n");
+  log("timing per phase:\n" + timer_.table(wall));
+  log("results: " + output_dir_.string());
+  log_stream_.close();
+  std::filesystem::rename(output_dir_ / partial_log_name, output_dir_ / "log.txt");
+  finished_ = true;
+}
+
+}  // namespace sandbridge::bridge

@@ -1,0 +1,79 @@
+#pragma once
+// What a scene needs to report a run: an output folder, a log, key results, phase timings, CSV
+// tables, plots. Every file goes through write_file_atomically.
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "bridge/run/phase_timer.h"
+#include "bridge/run/progress.h"
+
+namespace sandbridge::bridge {
+
+/// A table with a header line; column names carry their units, e.g. "r [m]".
+struct CsvTable {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  std::string to_string() const;
+};
+
+/// One curve of a plot: columns x and y of a CSV file in the output folder.
+struct PlotSeries {
+  std::string csv;
+  std::string x;
+  std::string y;
+  std::string label;
+  std::string style = "-";  ///< matplotlib format string: "-", "o", "--", ...
+};
+
+struct PlotSpec {
+  std::string title;
+  std::string xlabel;
+  std::string ylabel;
+  std::vector<PlotSeries> series;
+  std::vector<double> vertical_lines;  ///< x positions to mark, e.g. a plastic radius
+};
+
+class RunContext {
+ public:
+  /// Creates output_dir (which the caller has checked is new or may be overwritten) and the log.
+  /// quiet: log to log.txt only, not to standard output.
+  explicit RunContext(std::filesystem::path output_dir, bool quiet = false);
+  ~RunContext();
+  RunContext(const RunContext&) = delete;
+  RunContext& operator=(const RunContext&) = delete;
+
+  const std::filesystem::path& output_dir() const { return output_dir_; }
+
+  void log(const std::string& message);
+  Progress progress(const std::string& label, const std::string& unit, long total);
+  PhaseTimer& timer() { return timer_; }
+  /// Key results for summary.json, e.g. results()["plastic_radius_m"] = 0.0105.
+  nlohmann::json& results() { return results_; }
+
+  void write_text(const std::string& relative_path, const std::string& content);
+  void write_csv(const std::string& relative_path, const CsvTable& table);
+  /// Draws plots/<name>.png from CSV files already written; a plotting failure is logged as a
+  /// warning (the CSV data stay) rather than failing the run.
+  void plot(const std::string& name, const PlotSpec& spec);
+
+  /// Writes summary.json (run_info merged with results and timings), logs the timing table and
+  /// moves the log into place.
+  void finish(nlohmann::json run_info);
+
+  double elapsed_seconds() const;
+
+ private:
+  std::filesystem::path output_dir_;
+  bool quiet_;
+  std::ofstream log_stream_;
+  nlohmann::json results_ = nlohmann::json::object();
+  PhaseTimer timer_;
+  std::chrono::steady_clock::time_point start_;
+  bool finished_ = false;
+};
+
+}  // namespace sandbridge::bridge

@@ -1,0 +1,1 @@
+# DEM tests (link sandbridge_dem only).

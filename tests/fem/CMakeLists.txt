@@ -1,0 +1,1 @@
+# FEM tests (link sandbridge_fem only).
