@@ -6,6 +6,7 @@ add_library(sandbridge_bridge
   run/progress.cc
   run/run_context.cc
   input/dem_schema.cc
+  input/input_checks.cc
   analytic/risnes.cc
   scenes/scenes.cc
   scenes/wellbore_parameters.cc

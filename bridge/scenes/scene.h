@@ -23,6 +23,9 @@ struct Scene {
   void (*declare_parameters)(dealii::ParameterHandler& prm);
   /// Reads and checks parameters (throwing InputError before any work), runs, reports to context.
   void (*run)(const dealii::ParameterHandler& prm, RunContext& context);
+  /// Optional: reads and checks the parameters without doing any work, so that bad input is
+  /// rejected before an output folder is touched. run() must check them too.
+  void (*check)(const dealii::ParameterHandler& prm) = nullptr;
 };
 
 /// Every scene, in the order `--help` lists them.

@@ -1,0 +1,249 @@
+#include "apps/cli/case_reader.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "bridge/scenes/scene.h"
+
+namespace sandbridge::apps {
+
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto begin = s.find_first_not_of(" \t\r");
+  if (begin == std::string::npos) return "";
+  const auto end = s.find_last_not_of(" \t\r");
+  return s.substr(begin, end - begin + 1);
+}
+
+std::vector<std::string> split_path(const std::string& path) {
+  std::vector<std::string> parts;
+  std::string part;
+  std::istringstream in(path);
+  while (std::getline(in, part, '/')) parts.push_back(trim(part));
+  return parts;
+}
+
+// Walks deal.II's JSON description of the declared parameters: subsections are objects without
+// a "value" key, entries are objects with one.
+void collect_entries(const nlohmann::json& node, const std::string& prefix,
+                     std::vector<DeclaredEntry>& out) {
+  for (auto it = node.begin(); it != node.end(); ++it) {
+    if (!it->is_object()) continue;
+    const std::string path = prefix.empty() ? it.key() : prefix + "/" + it.key();
+    if (it->contains("value")) {
+      DeclaredEntry e;
+      e.path = path;
+      e.default_value = it->value("default_value", "");
+      e.pattern = it->value("pattern_description", "");
+      e.documentation = it->value("documentation", "");
+      out.push_back(std::move(e));
+    } else {
+      collect_entries(*it, path, out);
+    }
+  }
+}
+
+nlohmann::json handler_as_json(const dealii::ParameterHandler& prm) {
+  std::ostringstream out;
+  prm.print_parameters(out, dealii::ParameterHandler::OutputStyle::JSON);
+  return nlohmann::json::parse(out.str());
+}
+
+}  // namespace
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+CaseReader::CaseReader() : prm_(std::make_unique<dealii::ParameterHandler>()) {
+  std::string names;
+  std::set<std::string> seen;
+  for (const auto& scene : bridge::all_scenes()) {
+    names += (names.empty() ? "" : "|") + scene.name;
+    scene.declare_parameters(*prm_);
+  }
+  prm_->declare_entry("Scene", "", dealii::Patterns::Selection(names),
+                      "Which scene to run; see `sandbridge run --help` for the list.");
+  collect_entries(handler_as_json(*prm_), "", declared_);
+}
+
+CaseReader::~CaseReader() = default;
+
+std::string CaseReader::nearest_path(const std::string& path) const {
+  std::string best;
+  std::size_t best_distance = std::string::npos;
+  for (const auto& entry : declared_) {
+    const std::size_t d = edit_distance(path, entry.path);
+    if (d < best_distance) {
+      best_distance = d;
+      best = entry.path;
+    }
+  }
+  // Suggest only what is plausibly a typo: at most a third of the name differs.
+  return best_distance <= std::max<std::size_t>(3, path.size() / 3) ? best : "";
+}
+
+void CaseReader::set_value(const std::string& path, const std::string& value,
+                           const std::string& where) {
+  const auto entry = std::find_if(declared_.begin(), declared_.end(),
+                                  [&](const DeclaredEntry& e) { return e.path == path; });
+  if (entry == declared_.end()) {
+    const std::string nearest = nearest_path(path);
+    throw CaseError(where + ": unknown parameter '" + path + "'" +
+                    (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") +
+                    " (`sandbridge params` lists them all)");
+  }
+  const auto parts = split_path(path);
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) prm_->enter_subsection(parts[i]);
+  try {
+    prm_->set(parts.back(), value);
+  } catch (const std::exception&) {
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) prm_->leave_subsection();
+    throw CaseError(where + ": parameter '" + path + "' = '" + value +
+                    "' is not allowed: expected " + entry->pattern);
+  }
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) prm_->leave_subsection();
+}
+
+void CaseReader::read_file(const std::string& path) {
+  std::ifstream probe(path);
+  if (!probe) throw CaseError("cannot open case file '" + path + "'");
+  const bool json = path.size() > 5 && path.substr(path.size() - 5) == ".json";
+  if (json)
+    read_json(path);
+  else
+    read_prm(path);
+}
+
+void CaseReader::read_prm(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> sections;
+  std::string line;
+  int line_number = 0;
+  int first_line = 0;
+  std::string pending;
+  while (std::getline(in, line)) {
+    ++line_number;
+    if (pending.empty()) first_line = line_number;
+    const auto comment = line.find('#');
+    if (comment != std::string::npos) line.erase(comment);
+    line = trim(line);
+    if (!line.empty() && line.back() == '\\') {  // continued on the next line
+      pending += line.substr(0, line.size() - 1) + " ";
+      continue;
+    }
+    line = trim(pending + line);
+    pending.clear();
+    if (line.empty()) continue;
+    const std::string where = path + ":" + std::to_string(first_line);
+
+    std::istringstream words(line);
+    std::string keyword;
+    words >> keyword;
+    if (keyword == "subsection") {
+      const std::string name = trim(line.substr(keyword.size()));
+      std::string prefix;
+      for (const auto& s : sections) prefix += s + "/";
+      prefix += name + "/";
+      const bool known = std::any_of(declared_.begin(), declared_.end(), [&](const auto& e) {
+        return e.path.compare(0, prefix.size(), prefix) == 0;
+      });
+      if (!known) {
+        const std::string nearest = nearest_path(prefix + "x");
+        std::string hint;
+        if (!nearest.empty()) hint = "; did you mean '" + nearest.substr(0, nearest.rfind('/')) + "'?";
+        throw CaseError(where + ": unknown subsection '" + prefix.substr(0, prefix.size() - 1) +
+                        "'" + hint);
+      }
+      sections.push_back(name);
+    } else if (keyword == "end") {
+      if (sections.empty()) throw CaseError(where + ": 'end' without an open subsection");
+      sections.pop_back();
+    } else if (keyword == "set") {
+      const auto equals = line.find('=');
+      if (equals == std::string::npos)
+        throw CaseError(where + ": expected 'set NAME = VALUE', got '" + line + "'");
+      const std::string name = trim(line.substr(3, equals - 3));
+      const std::string value = trim(line.substr(equals + 1));
+      std::string full;
+      for (const auto& s : sections) full += s + "/";
+      set_value(full + name, value, where);
+    } else {
+      throw CaseError(where + ": expected 'subsection', 'set' or 'end', got '" + line + "'");
+    }
+  }
+  if (!sections.empty())
+    throw CaseError(path + ": subsection '" + sections.back() + "' is not closed with 'end'");
+}
+
+void CaseReader::read_json(const std::string& path) {
+  std::ifstream in(path);
+  nlohmann::json document;
+  try {
+    document = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw CaseError(path + ": not valid JSON: " + e.what());
+  }
+  std::function<void(const nlohmann::json&, const std::string&)> walk =
+      [&](const nlohmann::json& node, const std::string& prefix) {
+        for (auto it = node.begin(); it != node.end(); ++it) {
+          const std::string key = prefix.empty() ? it.key() : prefix + "/" + it.key();
+          if (it->is_object()) {
+            walk(*it, key);
+          } else {
+            const std::string value = it->is_string() ? it->get<std::string>() : it->dump();
+            set_value(key, value, path + ": " + key);
+          }
+        }
+      };
+  if (!document.is_object()) throw CaseError(path + ": the top level must be a JSON object");
+  walk(document, "");
+}
+
+void CaseReader::set_override(const std::string& assignment) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos)
+    throw CaseError("--set '" + assignment + "': expected \"Section/Key=value\"");
+  set_value(trim(assignment.substr(0, equals)), trim(assignment.substr(equals + 1)),
+            "--set '" + assignment + "'");
+}
+
+nlohmann::json CaseReader::values_as_json() const {
+  nlohmann::json values = nlohmann::json::object();
+  for (const auto& entry : declared_) {
+    const auto parts = split_path(entry.path);
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) prm_->enter_subsection(parts[i]);
+    nlohmann::json* node = &values;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) node = &(*node)[parts[i]];
+    (*node)[parts.back()] = prm_->get(parts.back());
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i) prm_->leave_subsection();
+  }
+  return values;
+}
+
+std::string CaseReader::values_as_prm() const {
+  std::ostringstream out;
+  prm_->print_parameters(out, dealii::ParameterHandler::OutputStyle::ShortPRM);
+  return out.str();
+}
+
+}  // namespace sandbridge::apps

@@ -1,0 +1,9 @@
+#include "apps/cli/commands.h"
+
+namespace sandbridge::apps {
+
+std::string version_string() {
+  return std::string("sandbridge ") + SANDBRIDGE_VERSION + " (git " + SANDBRIDGE_GIT_REVISION + ")";
+}
+
+}  // namespace sandbridge::apps

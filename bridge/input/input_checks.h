@@ -1,0 +1,17 @@
+#pragma once
+// Checks of physical plausibility, run when a case is read and before any work starts. A failed
+// check throws an InputError naming the parameter, its value and what is allowed.
+
+#include <string>
+
+#include "dem/core/parameters.h"
+
+namespace sandbridge::bridge {
+
+using InputError = dem::InputError;
+
+/// Throws InputError(parameter, value, allowed) unless ok.
+void require_input(bool ok, const std::string& parameter, double value,
+                   const std::string& allowed);
+
+}  // namespace sandbridge::bridge

@@ -1,0 +1,133 @@
+#include "bridge/scenes/wellbore_parameters.h"
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <cmath>
+
+#include "bridge/input/input_checks.h"
+
+namespace sandbridge::bridge {
+
+using dealii::ParameterHandler;
+using dealii::Patterns::Double;
+
+namespace {
+constexpr double darcy = 9.869233e-13;  // m^2
+constexpr double pi = 3.14159265358979323846;
+}  // namespace
+
+void WellboreParameters::declare_parameters(ParameterHandler& prm) {
+  prm.enter_subsection("Wellbore geometry");
+  prm.declare_entry("Inner radius", "0.008", Double(0), "Radius of the well, R_i. Units: m.");
+  prm.declare_entry("Outer radius", "0.08", Double(0),
+                    "Radius of the outer boundary where the far-field stress and pressure act, "
+                    "R_0. Units: m.");
+  prm.declare_entry("Height", "0.015", Double(0),
+                    "Thickness of the slab between the platens, h. Units: m.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Rock");
+  prm.declare_entry("Young modulus", "6e9", Double(0),
+                    "Drained Young's modulus of the rock. Units: Pa.");
+  prm.declare_entry("Poisson ratio", "0.2", Double(-1, 0.5),
+                    "Drained Poisson's ratio, strictly below 0.5. Units: 1.");
+  prm.declare_entry("Cohesion", "4.3e6", Double(0), "Mohr-Coulomb cohesion c. Units: Pa.");
+  prm.declare_entry("Friction angle", "46.5", Double(0, 90),
+                    "Mohr-Coulomb internal friction angle phi. Units: degrees.");
+  prm.declare_entry("Beta", "1", Double(0, 1),
+                    "Rock compressibility coefficient beta = 1 - C_r/C_b (Risnes 1982). Units: 1.");
+  prm.declare_entry("Porosity", "0.25", Double(0, 1), "Initial porosity, in (0, 1). Units: 1.");
+  prm.declare_entry("Elastic zone permeability", "0.6", Double(0),
+                    "Permeability k_e of the intact rock. Units: D.");
+  prm.declare_entry("Plastic zone permeability", "0.6", Double(0),
+                    "Permeability k_c of the yielded rock around the well. Units: D.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Fluid");
+  prm.declare_entry("Viscosity", "0.001", Double(0), "Dynamic viscosity mu. Units: Pa s.");
+  prm.declare_entry("Bulk modulus", "2.2e9", Double(0), "Fluid bulk modulus K_f. Units: Pa.");
+  prm.leave_subsection();
+
+  prm.enter_subsection("Loading");
+  prm.declare_entry("Sigma H", "60e6", Double(0),
+                    "Maximum horizontal effective stress applied at the outer boundary. Units: Pa.");
+  prm.declare_entry("Sigma h", "60e6", Double(0),
+                    "Minimum horizontal effective stress applied at the outer boundary. Units: Pa.");
+  prm.declare_entry("Outer pressure", "0", Double(0),
+                    "Pore pressure at the outer boundary, P_0. Units: Pa.");
+  prm.declare_entry("Well pressure", "0", Double(0),
+                    "Fluid pressure in the well, P_i; also the radial stress on the wall. Units: Pa.");
+  prm.leave_subsection();
+}
+
+void WellboreParameters::parse_parameters(const ParameterHandler& const_prm) {
+  auto& prm = const_cast<ParameterHandler&>(const_prm);  // getters are non-const in deal.II
+  prm.enter_subsection("Wellbore geometry");
+  geometry.inner_radius = prm.get_double("Inner radius");
+  geometry.outer_radius = prm.get_double("Outer radius");
+  geometry.height = prm.get_double("Height");
+  prm.leave_subsection();
+  require_input(geometry.inner_radius > 0, "Wellbore geometry/Inner radius",
+                geometry.inner_radius, "a radius > 0");
+  require_input(geometry.outer_radius > geometry.inner_radius, "Wellbore geometry/Outer radius",
+                geometry.outer_radius, "a radius larger than the inner radius");
+  require_input(geometry.height > 0, "Wellbore geometry/Height", geometry.height, "a height > 0");
+
+  prm.enter_subsection("Rock");
+  rock.young_modulus = prm.get_double("Young modulus");
+  rock.poisson_ratio = prm.get_double("Poisson ratio");
+  rock.cohesion = prm.get_double("Cohesion");
+  rock.friction_angle = prm.get_double("Friction angle");
+  rock.beta = prm.get_double("Beta");
+  rock.porosity = prm.get_double("Porosity");
+  rock.permeability_elastic = prm.get_double("Elastic zone permeability") * darcy;
+  rock.permeability_plastic = prm.get_double("Plastic zone permeability") * darcy;
+  prm.leave_subsection();
+  require_input(rock.young_modulus > 0, "Rock/Young modulus", rock.young_modulus, "E > 0");
+  require_input(rock.poisson_ratio < 0.5, "Rock/Poisson ratio", rock.poisson_ratio,
+                "-1 < nu < 0.5 (0.5 is incompressible, which a drained skeleton is not)");
+  require_input(rock.friction_angle > 0 && rock.friction_angle < 90, "Rock/Friction angle",
+                rock.friction_angle, "0 < phi < 90 degrees");
+  require_input(rock.porosity > 0 && rock.porosity < 1, "Rock/Porosity", rock.porosity,
+                "0 < porosity < 1");
+  require_input(rock.permeability_elastic > 0, "Rock/Elastic zone permeability",
+                rock.permeability_elastic / darcy, "k > 0");
+  require_input(rock.permeability_plastic > 0, "Rock/Plastic zone permeability",
+                rock.permeability_plastic / darcy, "k > 0");
+
+  prm.enter_subsection("Fluid");
+  fluid.viscosity = prm.get_double("Viscosity");
+  fluid.bulk_modulus = prm.get_double("Bulk modulus");
+  prm.leave_subsection();
+  require_input(fluid.viscosity > 0, "Fluid/Viscosity", fluid.viscosity, "mu > 0");
+  require_input(fluid.bulk_modulus > 0, "Fluid/Bulk modulus", fluid.bulk_modulus, "K_f > 0");
+
+  prm.enter_subsection("Loading");
+  loading.sigma_H = prm.get_double("Sigma H");
+  loading.sigma_h = prm.get_double("Sigma h");
+  loading.outer_pressure = prm.get_double("Outer pressure");
+  loading.well_pressure = prm.get_double("Well pressure");
+  prm.leave_subsection();
+  require_input(loading.sigma_H >= loading.sigma_h, "Loading/Sigma H", loading.sigma_H,
+                "Sigma H >= Sigma h (the maximum horizontal stress)");
+}
+
+RisnesInput WellboreParameters::risnes_input() const {
+  RisnesInput in;
+  in.inner_radius = geometry.inner_radius;
+  in.outer_radius = geometry.outer_radius;
+  in.height = geometry.height;
+  in.cohesion = rock.cohesion;
+  in.friction_angle = rock.friction_angle * pi / 180;
+  in.poisson_ratio = rock.poisson_ratio;
+  in.beta = rock.beta;
+  in.permeability_elastic = rock.permeability_elastic;
+  in.permeability_plastic = rock.permeability_plastic;
+  in.viscosity = fluid.viscosity;
+  in.outer_effective_radial_stress = loading.sigma_h;
+  in.outer_pressure = loading.outer_pressure;
+  in.inner_pressure = loading.well_pressure;
+  return in;
+}
+
+}  // namespace sandbridge::bridge

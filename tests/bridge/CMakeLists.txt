@@ -1,0 +1,1 @@
+# Tests of the run infrastructure, scenes and verification references.
