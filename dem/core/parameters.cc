@@ -8,12 +8,13 @@ namespace sandbridge::dem {
 
 InputError::InputError(const std::string& parameter, const std::string& value,
                        const std::string& allowed)
-    : std::invalid_argument("parameter '" + parameter + "' = '" + value + "' is not allowed: " +
-                            allowed),
+    : std::invalid_argument("parameter '" + parameter + "' = '" + value +
+                            "' is not allowed: " + allowed),
       parameter_(parameter) {}
 
 void ParameterSchema::leave_subsection() {
-  if (section_.empty()) throw std::logic_error("ParameterSchema: leave_subsection at top level");
+  if (section_.empty())
+    throw std::logic_error("ParameterSchema: leave_subsection at top level");
   section_.pop_back();
 }
 
@@ -85,13 +86,15 @@ void ParameterSchema::declare_text(const std::string& name, const std::string& d
 }
 
 void ParameterValues::leave_subsection() {
-  if (section_.empty()) throw std::logic_error("ParameterValues: leave_subsection at top level");
+  if (section_.empty())
+    throw std::logic_error("ParameterValues: leave_subsection at top level");
   section_.pop_back();
 }
 
 std::string ParameterValues::full_path(const std::string& name) const {
   std::string path;
-  for (const auto& s : section_) path += s + "/";
+  for (const auto& s : section_)
+    path += s + "/";
   return path + name;
 }
 
@@ -124,11 +127,26 @@ long ParameterValues::get_integer(const std::string& name) const {
 
 bool ParameterValues::get_bool(const std::string& name) const {
   const std::string& text = raw(name);
-  if (text == "true") return true;
-  if (text == "false") return false;
+  if (text == "true")
+    return true;
+  if (text == "false")
+    return false;
   throw InputError(full_path(name), text, "true or false");
 }
 
-std::string ParameterValues::get_text(const std::string& name) const { return raw(name); }
+std::string ParameterValues::get_text(const std::string& name) const {
+  return raw(name);
+}
+
+ParameterValues default_values(const ParameterSchema& schema) {
+  ParameterValues values;
+  for (const auto& e : schema.entries()) {
+    std::string path;
+    for (const auto& s : e.section)
+      path += s + "/";
+    values.set(path + e.name, e.default_value);
+  }
+  return values;
+}
 
 }  // namespace sandbridge::dem

@@ -49,8 +49,7 @@ class ParameterSchema {
                        const std::string& documentation);
   void declare_bool(const std::string& name, bool default_value, const std::string& documentation);
   void declare_selection(const std::string& name, const std::string& default_value,
-                         const std::vector<std::string>& choices,
-                         const std::string& documentation);
+                         const std::vector<std::string>& choices, const std::string& documentation);
   void declare_text(const std::string& name, const std::string& default_value,
                     const std::string& documentation);
 
@@ -84,5 +83,9 @@ class ParameterValues {
   std::vector<std::string> section_;
   std::map<std::string, std::string> values_;
 };
+
+/// Values holding every declared default, keyed by full path: for tests and for programs that
+/// build a model in code rather than from a case file.
+ParameterValues default_values(const ParameterSchema& schema);
 
 }  // namespace sandbridge::dem

@@ -1,0 +1,94 @@
+#include "dem/contact/contact_law.h"
+
+#include <cstdio>
+
+namespace sandbridge::dem {
+
+namespace {
+std::string number(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+}  // namespace
+
+const std::vector<ContactLawEntry>& contact_law_table() {
+  static const std::vector<ContactLawEntry> table = {
+      {"linear", ContactLaw::linear,
+       "linear springs k = 4 R E_c per particle in series, ks = ratio kn, Coulomb slip, "
+       "optional dashpots",
+       "Itasca PFC3D (2008); Cui thesis Eq. 3.1-3.3, 4.9, 4.31"},
+      {"hertz_mindlin", ContactLaw::hertz_mindlin,
+       "Hertz normal force, Mindlin no-slip tangential stiffness, Coulomb slip, optional "
+       "dashpots",
+       "Hertz (1882); Mindlin (1949); Tsuji et al. (1992) damping"},
+  };
+  return table;
+}
+
+const ContactLawEntry& contact_law_by_name(const std::string& name) {
+  std::string names;
+  for (const auto& e : contact_law_table()) {
+    if (e.name == name)
+      return e;
+    names += (names.empty() ? "" : ", ") + e.name;
+  }
+  throw InputError("Contact/law", name, "one of " + names);
+}
+
+void ContactParameters::declare_parameters(ParameterSchema& s) {
+  s.enter_subsection("Contact");
+  std::vector<std::string> names;
+  for (const auto& e : contact_law_table())
+    names.push_back(e.name);
+  s.declare_selection("law", "linear", names,
+                      "Particle-particle contact law, chosen from the table of contact laws.");
+  s.declare_real("friction", 0.5, 0.0, 10.0, "1", "Coulomb friction coefficient at contacts.");
+  s.declare_real("shear to normal stiffness ratio", 1.0, 0.0, 10.0, "1",
+                 "Ratio ks/kn of the linear law's tangential to normal stiffness.");
+  s.declare_real("restitution", 1.0, 0.0, 1.0, "1",
+                 "Normal coefficient of restitution given by the viscous dashpots; 1 means no "
+                 "dashpots.");
+  s.declare_real("contact modulus", 1.0e8, 0.0, 1.0e15, "Pa",
+                 "Contact modulus E_c of the linear law: each particle has k = 4 R E_c "
+                 "(thesis Eq. 4.31).");
+  s.declare_real("young modulus", 7.0e10, 0.0, 1.0e15, "Pa",
+                 "Grain Young's modulus of the Hertz-Mindlin law.");
+  s.declare_real("poisson ratio", 0.25, -1.0, 0.5, "1",
+                 "Grain Poisson's ratio of the Hertz-Mindlin law.");
+  s.leave_subsection();
+}
+
+void ContactParameters::parse_parameters(const ParameterValues& v_in) {
+  ParameterValues v = v_in;
+  v.enter_subsection("Contact");
+  const auto& entry = contact_law_by_name(v.get_text("law"));
+  law = entry.law;
+  law_name = entry.name;
+  friction = v.get_real("friction");
+  shear_normal_ratio = v.get_real("shear to normal stiffness ratio");
+  restitution = v.get_real("restitution");
+  contact_modulus = v.get_real("contact modulus");
+  young_modulus = v.get_real("young modulus");
+  poisson_ratio = v.get_real("poisson ratio");
+  check();
+}
+
+void ContactParameters::check() const {
+  if (!(friction >= 0.0))
+    throw InputError("Contact/friction", number(friction), ">= 0");
+  if (!(shear_normal_ratio >= 0.0))
+    throw InputError("Contact/shear to normal stiffness ratio", number(shear_normal_ratio), ">= 0");
+  if (!(restitution > 0.0 && restitution <= 1.0))
+    throw InputError("Contact/restitution", number(restitution), "0 < e <= 1");
+  if (law == ContactLaw::linear && !(contact_modulus > 0.0))
+    throw InputError("Contact/contact modulus", number(contact_modulus), "> 0 Pa");
+  if (law == ContactLaw::hertz_mindlin) {
+    if (!(young_modulus > 0.0))
+      throw InputError("Contact/young modulus", number(young_modulus), "> 0 Pa");
+    if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5))
+      throw InputError("Contact/poisson ratio", number(poisson_ratio), "-1 < nu < 0.5");
+  }
+}
+
+}  // namespace sandbridge::dem

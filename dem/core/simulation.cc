@@ -1,0 +1,732 @@
+#include "dem/core/simulation.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "dem/contact/kernels.h"
+
+namespace sandbridge::dem {
+
+namespace {
+
+std::string number(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+/// Where one thread adds forces and torques: six arrays indexed by particle.
+struct ForceSink {
+  double *fx, *fy, *fz, *tx, *ty, *tz;
+  void add(std::size_t i, const Vec3& f, const Vec3& t) const {
+    fx[i] += f.x;
+    fy[i] += f.y;
+    fz[i] += f.z;
+    tx[i] += t.x;
+    ty[i] += t.y;
+    tz[i] += t.z;
+  }
+};
+
+inline double sign(double v) {
+  return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
+}
+
+}  // namespace
+
+double EnergyBudget::balance_error() const {
+  const double now = kinetic + strain + contact_damping + friction + local_damping;
+  const double scale = std::max(initial + std::abs(external_work), 1.0e-300);
+  return (now - initial - external_work) / scale;
+}
+
+void IntegrationParameters::declare_parameters(ParameterSchema& s) {
+  s.enter_subsection("Integration");
+  s.declare_real("local damping", 0.7, 0.0, 1.0, "1",
+                 "Local non-viscous damping coefficient: each force component is reduced by "
+                 "this fraction of its magnitude against the velocity.");
+  s.declare_real("time step", 0.0, 0.0, 1.0, "s",
+                 "Time step; 0 means the safety factor times the critical time step.");
+  s.declare_real("safety factor", 0.8, 0.0, 1.0, "1",
+                 "Fraction of the critical time step used when the time step is 0.");
+  s.declare_real("gravity x", 0.0, -1.0e3, 1.0e3, "m/s^2", "Gravity along x.");
+  s.declare_real("gravity y", 0.0, -1.0e3, 1.0e3, "m/s^2", "Gravity along y.");
+  s.declare_real("gravity z", 0.0, -1.0e3, 1.0e3, "m/s^2", "Gravity along z.");
+  s.leave_subsection();
+}
+
+void IntegrationParameters::parse_parameters(const ParameterValues& v_in) {
+  ParameterValues v = v_in;
+  v.enter_subsection("Integration");
+  local_damping = v.get_real("local damping");
+  time_step = v.get_real("time step");
+  safety_factor = v.get_real("safety factor");
+  gravity = {v.get_real("gravity x"), v.get_real("gravity y"), v.get_real("gravity z")};
+  if (!(local_damping >= 0.0 && local_damping < 1.0))
+    throw InputError("Integration/local damping", number(local_damping), "0 <= alpha < 1");
+  if (!(safety_factor > 0.0 && safety_factor <= 1.0))
+    throw InputError("Integration/safety factor", number(safety_factor), "0 < f <= 1");
+  if (!(time_step >= 0.0))
+    throw InputError("Integration/time step", number(time_step), ">= 0 s");
+}
+
+Simulation::Simulation() {
+  set_threads(1);
+}
+
+void Simulation::declare_parameters(ParameterSchema& s) {
+  Domain::declare_parameters(s);
+  ContactParameters::declare_parameters(s);
+  IntegrationParameters::declare_parameters(s);
+  NeighborList::declare_parameters(s);
+}
+
+void Simulation::parse_parameters(const ParameterValues& v) {
+  domain_.parse_parameters(v);
+  contact_.parse_parameters(v);
+  integration_.parse_parameters(v);
+  neighbors_.parse_parameters(v);
+}
+
+std::size_t Simulation::add_particle(const Vec3& position, double radius, double density,
+                                     std::uint8_t material) {
+  if (!(radius > 0.0))
+    throw InputError("particle radius", number(radius), "> 0 m");
+  if (!(density > 0.0))
+    throw InputError("particle density", number(density), "> 0 kg/m^3");
+  set_up_ = false;
+  return particles_.add(position, radius, density,
+                        particle_stiffness_from_modulus(radius, contact_.contact_modulus),
+                        material);
+}
+
+void Simulation::set_threads(int n) {
+  n_threads_ = std::max(1, n);
+  omp_set_num_threads(n_threads_);
+  sums_.assign(static_cast<std::size_t>(n_threads_), ThreadSums{});
+  buffers_.clear();
+}
+
+void Simulation::enable_energy(bool on) {
+  energy_on_ = on;
+  energy_started_ = false;
+  energy_ = EnergyBudget{};
+}
+
+void Simulation::ensure_buffers() {
+  const std::size_t n = particles_.size();
+  buffers_.resize(static_cast<std::size_t>(n_threads_ - 1));
+  for (auto& b : buffers_)
+    if (b.size() != 6 * n)
+      b.assign(6 * n, 0.0);
+  if (wall_shear_.size() != walls_.size())
+    wall_shear_.resize(walls_.size());
+  for (auto& w : wall_shear_)
+    if (w.size() != n)
+      w.assign(n, Vec3{});
+}
+
+double Simulation::critical_time_step() const {
+  const ParticleSystem& p = particles_;
+  const std::size_t n = p.size();
+  std::vector<double> k_bond(n, 0.0), kr_bond(n, 0.0);
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    if (bonds_.broken[b])
+      continue;
+    const auto& pr = bonds_.properties[b];
+    for (std::uint32_t m : {bonds_.i[b], bonds_.j[b]}) {
+      k_bond[m] += pr.normal_stiffness * pr.area();
+      kr_bond[m] += pr.normal_stiffness * pr.inertia();
+    }
+  }
+  double dt = 1.0e300;
+  const double g = contact_.young_modulus / (2.0 * (1.0 + contact_.poisson_ratio));
+  const double nu = contact_.poisson_ratio;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (p.is_removed(i))
+      continue;
+    double k = contact_.law == ContactLaw::linear ? p.stiffness[i] : 0.0;
+    for (const auto& w : walls_)
+      if (contact_.law == ContactLaw::linear)
+        k = std::max(k, series_stiffness(p.stiffness[i], w.stiffness));
+    k += k_bond[i];
+    if (k > 0.0)
+      dt = std::min(dt, std::sqrt(p.mass[i] / k));
+    if (kr_bond[i] > 0.0)
+      dt = std::min(dt, std::sqrt(1.0 / (p.inv_inertia[i] * kr_bond[i])));
+    if (contact_.law == ContactLaw::hertz_mindlin) {
+      const double rho = p.mass[i] / (4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3));
+      dt = std::min(dt, M_PI * p.radius[i] * std::sqrt(rho / g) / (0.1631 * nu + 0.8766));
+    }
+  }
+  return dt;
+}
+
+void Simulation::setup() {
+  contact_.check();
+  zeta_ = damping_ratio_from_restitution(contact_.restitution);
+  neighbors_.build(particles_, domain_);
+  const double dt_crit = critical_time_step();
+  if (integration_.time_step > 0.0) {
+    if (integration_.time_step > dt_crit)
+      throw InputError(
+          "Integration/time step", number(integration_.time_step),
+          "at most the critical time step " + number(dt_crit) + " s (sqrt(m/k), thesis Eq. 3.21)");
+    dt_ = integration_.time_step;
+  } else {
+    dt_ = integration_.safety_factor * dt_crit;
+  }
+  ensure_buffers();
+  set_up_ = true;
+}
+
+void Simulation::step(long n) {
+  if (!set_up_)
+    setup();
+  for (long s = 0; s < n; ++s) {
+    find_contacts();
+    compute_forces();
+    integrate();
+  }
+}
+
+void Simulation::find_contacts() {
+  if (neighbors_.needs_rebuild(particles_)) {
+    neighbors_.build(particles_, domain_);
+    ensure_buffers();
+  }
+}
+
+void Simulation::compute_forces() {
+  ParticleSystem& p = particles_;
+  const std::size_t n = p.size();
+  for (ForceCoupling* c : couplings_) {
+    p.enable_external_force();
+    c->apply(p, time_, dt_);
+  }
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    p.fx[i] = p.fy[i] = p.fz[i] = 0.0;
+    p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
+  }
+  for (auto& s : sums_)
+    s = ThreadSums{};
+  if (energy_on_) {
+    if (contact_.law == ContactLaw::linear)
+      compute_pair_forces<ContactLaw::linear, true>();
+    else
+      compute_pair_forces<ContactLaw::hertz_mindlin, true>();
+    compute_bond_forces<true>();
+    compute_wall_forces<true>();
+  } else {
+    if (contact_.law == ContactLaw::linear)
+      compute_pair_forces<ContactLaw::linear, false>();
+    else
+      compute_pair_forces<ContactLaw::hertz_mindlin, false>();
+    compute_bond_forces<false>();
+    compute_wall_forces<false>();
+  }
+}
+
+template <ContactLaw L, bool kEnergy>
+void Simulation::compute_pair_forces() {
+  ParticleSystem& p = particles_;
+  const std::size_t n = p.size();
+  const auto& start = neighbors_.start();
+  const auto& partner = neighbors_.partner();
+  const auto& shift = neighbors_.shift();
+  Vec3* shear = neighbors_.shear().data();
+  const double dt = dt_;
+  const double zeta = zeta_;
+  const double mu = contact_.friction;
+  const double ratio = contact_.shear_normal_ratio;
+  const double e_star =
+      L == ContactLaw::hertz_mindlin
+          ? hertz_effective_modulus(contact_.young_modulus, contact_.poisson_ratio,
+                                    contact_.young_modulus, contact_.poisson_ratio)
+          : 0.0;
+  const double g_star =
+      L == ContactLaw::hertz_mindlin
+          ? hertz_effective_shear_modulus(contact_.young_modulus, contact_.poisson_ratio,
+                                          contact_.young_modulus, contact_.poisson_ratio)
+          : 0.0;
+  const double* x = p.x.data();
+  const double* y = p.y.data();
+  const double* z = p.z.data();
+  const double* vx = p.vx.data();
+  const double* vy = p.vy.data();
+  const double* vz = p.vz.data();
+  const double* wx = p.wx.data();
+  const double* wy = p.wy.data();
+  const double* wz = p.wz.data();
+  const double* rad = p.radius.data();
+  const double* mass = p.mass.data();
+  const double* kp = p.stiffness.data();
+  const Domain& domain = domain_;
+
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+    ForceSink sink;
+    if (t == 0) {
+      sink = {p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()};
+    } else {
+      double* b = buffers_[static_cast<std::size_t>(t - 1)].data();
+      sink = {b, b + n, b + 2 * n, b + 3 * n, b + 4 * n, b + 5 * n};
+    }
+    ThreadSums local;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
+      const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
+      Vec3 fi{0, 0, 0}, ti{0, 0, 0};
+      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+        const std::uint32_t j = partner[k];
+        const Vec3& sv = domain.shift_vector(shift[k]);
+        const Vec3 d{x[j] + sv.x - xi, y[j] + sv.y - yi, z[j] + sv.z - zi};
+        const double rsum = ri + rad[j];
+        const double d2 = norm2(d);
+        if (d2 >= rsum * rsum) {
+          shear[k] = Vec3{};
+          continue;
+        }
+        const double dist = std::sqrt(d2);
+        const Vec3 nrm = (1.0 / dist) * d;
+        const double overlap = rsum - dist;
+        const double ai = ri - 0.5 * overlap, aj = rad[j] - 0.5 * overlap;
+        const Vec3 vj{vx[j], vy[j], vz[j]}, wj{wx[j], wy[j], wz[j]};
+        // Velocity of i's contact point relative to j's.
+        const Vec3 v_rel = vi - vj + cross(ai * wi + aj * wj, nrm);
+        const double m_eff = effective_mass(mass[i], mass[j]);
+        ContactEnergy e;
+        Vec3 f;
+        if constexpr (L == ContactLaw::linear) {
+          const double kn = series_stiffness(kp[i], kp[j]);  // Eq. 4.9
+          const ContactCoefficients c = linear_coefficients(kn, ratio, zeta, m_eff, mu);
+          f = spring_dashpot_force<kEnergy>(c, linear_normal_force(kn, overlap), nrm, v_rel, dt,
+                                            shear[k], &e);
+          if constexpr (kEnergy)
+            e.strain += 0.5 * kn * overlap * overlap;
+        } else {
+          const double r_star = ri * rad[j] / rsum;
+          const ContactCoefficients c =
+              hertz_mindlin_coefficients(e_star, g_star, r_star, overlap, zeta, m_eff, mu);
+          f = spring_dashpot_force<kEnergy>(c, hertz_normal_force(e_star, r_star, overlap), nrm,
+                                            v_rel, dt, shear[k], &e);
+          if constexpr (kEnergy)
+            e.strain += hertz_strain_energy(e_star, r_star, overlap);
+        }
+        const Vec3 nxf = cross(nrm, f);
+        fi += f;
+        ti += ai * nxf;
+        sink.add(j, -f, aj * nxf);
+        ++local.contacts;
+        if constexpr (kEnergy) {
+          local.strain += e.strain;
+          local.damping += e.damping;
+          local.friction += e.friction;
+        }
+      }
+      sink.add(i, fi, ti);
+    }
+    ThreadSums& s = sums_[static_cast<std::size_t>(t)];
+    s.contacts += local.contacts;
+    s.strain += local.strain;
+    s.damping += local.damping;
+    s.friction += local.friction;
+  }
+}
+
+template <bool kEnergy>
+void Simulation::compute_bond_forces() {
+  const std::size_t nb = bonds_.size();
+  if (nb == 0)
+    return;
+  ParticleSystem& p = particles_;
+  const std::size_t n = p.size();
+  const double dt = dt_;
+  std::vector<std::vector<std::pair<std::size_t, BondFailure>>> failed(
+      static_cast<std::size_t>(n_threads_));
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+    ForceSink sink;
+    if (t == 0) {
+      sink = {p.fx.data(), p.fy.data(), p.fz.data(), p.tx.data(), p.ty.data(), p.tz.data()};
+    } else {
+      double* b = buffers_[static_cast<std::size_t>(t - 1)].data();
+      sink = {b, b + n, b + 2 * n, b + 3 * n, b + 4 * n, b + 5 * n};
+    }
+    double strain = 0.0;
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < nb; ++b) {
+      if (bonds_.broken[b])
+        continue;
+      const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
+      const Vec3 d = domain_.minimum_image(p.position(j) - p.position(i));
+      const double dist = norm(d);
+      const Vec3 nrm = (1.0 / dist) * d;
+      const double overlap = p.radius[i] + p.radius[j] - dist;
+      const double ai = p.radius[i] - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;
+      const Vec3 wi = p.spin(i), wj = p.spin(j);
+      const Vec3 v_rel = p.velocity(i) - p.velocity(j) + cross(ai * wi + aj * wj, nrm);
+      BondState& s = bonds_.state[b];
+      const BondProperties& pr = bonds_.properties[b];
+      const BondFailure mode = parallel_bond_update(pr, nrm, v_rel, wi - wj, dt, s);
+      if (mode != BondFailure::none) {
+        bonds_.broken[b] = 1;
+        failed[static_cast<std::size_t>(t)].emplace_back(b, mode);
+        continue;
+      }
+      const Vec3 f = s.fs - s.fn * nrm;  // on i
+      const Vec3 nxf = cross(nrm, f);
+      const Vec3 m = s.ms + s.mn * nrm;  // moment on i
+      sink.add(i, f, ai * nxf + m);
+      sink.add(j, -f, aj * nxf - m);
+      if constexpr (kEnergy) {
+        const double a = pr.area();
+        strain += 0.5 * s.fn * s.fn / (pr.normal_stiffness * a) +
+                  (pr.shear_stiffness > 0.0
+                       ? 0.5 * norm2(s.fs) / (pr.shear_stiffness * a) +
+                             0.5 * s.mn * s.mn / (pr.shear_stiffness * pr.polar_inertia())
+                       : 0.0) +
+                  0.5 * norm2(s.ms) / (pr.normal_stiffness * pr.inertia());
+      }
+    }
+    sums_[static_cast<std::size_t>(t)].strain += strain;
+  }
+  // Breaks in bond order, whatever the thread count.
+  std::vector<std::pair<std::size_t, BondFailure>> all;
+  for (auto& f : failed)
+    all.insert(all.end(), f.begin(), f.end());
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [b, mode] : all) {
+    const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
+    const Vec3 d = domain_.minimum_image(p.position(j) - p.position(i));
+    const double f = p.radius[i] / (p.radius[i] + p.radius[j]);
+    BondBreak br;
+    br.time = time_;
+    br.position = p.position(i) + f * d;
+    br.mode = mode;
+    br.id_i = p.id[i];
+    br.id_j = p.id[j];
+    bonds_.breaks.push_back(br);
+  }
+}
+
+template <bool kEnergy>
+void Simulation::compute_wall_forces() {
+  if (walls_.empty())
+    return;
+  ParticleSystem& p = particles_;
+  const std::size_t n = p.size();
+  const double dt = dt_;
+  const double zeta = zeta_;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    Wall& wall = walls_[w];
+    Vec3* shear = wall_shear_[w].data();
+    const double e_star = hertz_effective_modulus(contact_.young_modulus, contact_.poisson_ratio,
+                                                  wall.young_modulus, wall.poisson_ratio);
+    const double g_star = hertz_effective_shear_modulus(
+        contact_.young_modulus, contact_.poisson_ratio, wall.young_modulus, wall.poisson_ratio);
+    const int nt = n_threads_;
+    std::vector<Vec3> force(static_cast<std::size_t>(nt));
+    std::vector<double> fn_sum(static_cast<std::size_t>(nt), 0.0),
+        k_sum(static_cast<std::size_t>(nt), 0.0), work(static_cast<std::size_t>(nt), 0.0);
+    std::vector<long> count(static_cast<std::size_t>(nt), 0);
+#pragma omp parallel
+    {
+      const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+      double strain = 0.0, damping = 0.0, friction = 0.0;
+#pragma omp for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        if (p.is_removed(i))
+          continue;
+        const WallContactGeometry g = wall.contact(p.position(i), p.radius[i]);
+        if (!(g.overlap > 0.0)) {
+          shear[i] = Vec3{};
+          continue;
+        }
+        const double a = p.radius[i] - 0.5 * g.overlap;
+        const Vec3 v_rel = p.velocity(i) + cross(a * p.spin(i), g.normal) - g.wall_velocity;
+        ContactEnergy e;
+        Vec3 f;
+        double kn;
+        if (contact_.law == ContactLaw::linear) {
+          kn = series_stiffness(p.stiffness[i], wall.stiffness);  // Eq. 4.9
+          const ContactCoefficients c =
+              linear_coefficients(kn, wall.shear_normal_ratio, zeta, p.mass[i], wall.friction);
+          f = spring_dashpot_force<kEnergy>(c, linear_normal_force(kn, g.overlap), g.normal, v_rel,
+                                            dt, shear[i], &e);
+          if constexpr (kEnergy)
+            e.strain += 0.5 * kn * g.overlap * g.overlap;
+        } else {
+          const double r_star = p.radius[i];
+          const ContactCoefficients c = hertz_mindlin_coefficients(
+              e_star, g_star, r_star, g.overlap, zeta, p.mass[i], wall.friction);
+          kn = 1.5 * c.kn;  // tangent stiffness 2 E* a
+          f = spring_dashpot_force<kEnergy>(c, hertz_normal_force(e_star, r_star, g.overlap),
+                                            g.normal, v_rel, dt, shear[i], &e);
+          if constexpr (kEnergy)
+            e.strain += hertz_strain_energy(e_star, r_star, g.overlap);
+        }
+        p.fx[i] += f.x;
+        p.fy[i] += f.y;
+        p.fz[i] += f.z;
+        const Vec3 tq = a * cross(g.normal, f);
+        p.tx[i] += tq.x;
+        p.ty[i] += tq.y;
+        p.tz[i] += tq.z;
+        force[t] -= f;
+        fn_sum[t] -= dot(f, g.normal);
+        k_sum[t] += kn;
+        ++count[t];
+        if constexpr (kEnergy) {
+          strain += e.strain;
+          damping += e.damping;
+          friction += e.friction;
+          work[t] += dot(f, g.wall_velocity) * dt;
+        }
+      }
+      sums_[t].strain += strain;
+      sums_[t].damping += damping;
+      sums_[t].friction += friction;
+    }
+    wall.force = Vec3{};
+    wall.normal_force = 0.0;
+    wall.stiffness_sum = 0.0;
+    wall.n_contacts = 0;
+    for (std::size_t t = 0; t < static_cast<std::size_t>(nt); ++t) {
+      wall.force += force[t];
+      wall.normal_force += fn_sum[t];
+      wall.stiffness_sum += k_sum[t];
+      wall.n_contacts += count[t];
+      sums_[t].external += work[t];
+    }
+  }
+}
+
+void Simulation::integrate() {
+  if (energy_on_)
+    integrate_impl<true>();
+  else
+    integrate_impl<false>();
+  for (auto& w : walls_) {
+    w.update_servo(dt_);
+    w.advance(dt_);
+  }
+  time_ += dt_;
+  ++n_steps_;
+}
+
+template <bool kEnergy>
+void Simulation::integrate_impl() {
+  ParticleSystem& p = particles_;
+  const std::size_t n = p.size();
+  const double dt = dt_;
+  const double alpha = integration_.local_damping;
+  const Vec3 g = integration_.gravity;
+  const bool ext = p.has_external_force();
+  const std::size_t nb = buffers_.size();
+#pragma omp parallel
+  {
+    const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
+    double kinetic = 0.0, local = 0.0, external = 0.0;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      double f[3] = {p.fx[i], p.fy[i], p.fz[i]};
+      double m[3] = {p.tx[i], p.ty[i], p.tz[i]};
+      for (std::size_t b = 0; b < nb; ++b) {
+        double* buf = buffers_[b].data();
+        for (std::size_t c = 0; c < 3; ++c) {
+          f[c] += buf[c * n + i];
+          m[c] += buf[(c + 3) * n + i];
+          buf[c * n + i] = 0.0;
+          buf[(c + 3) * n + i] = 0.0;
+        }
+      }
+      if (p.is_removed(i))
+        continue;
+      double* v[3] = {&p.vx[i], &p.vy[i], &p.vz[i]};
+      double* w[3] = {&p.wx[i], &p.wy[i], &p.wz[i]};
+      if (p.is_fixed(i)) {
+        p.x[i] += *v[0] * dt;
+        p.y[i] += *v[1] * dt;
+        p.z[i] += *v[2] * dt;
+        p.fx[i] = f[0];
+        p.fy[i] = f[1];
+        p.fz[i] = f[2];
+        continue;
+      }
+      const double mi = p.mass[i], im = p.inv_mass[i], ii = p.inv_inertia[i];
+      double fe[3] = {mi * g.x, mi * g.y, mi * g.z};
+      if (ext) {
+        fe[0] += p.efx[i];
+        fe[1] += p.efy[i];
+        fe[2] += p.efz[i];
+      }
+      for (std::size_t c = 0; c < 3; ++c) {
+        const double fr = f[c] + fe[c];  // Eq. 3.6: contact + fluid/external + gravity
+        const double fd = fr - alpha * std::abs(fr) * sign(*v[c]);
+        const double v_old = *v[c];
+        const double v_new = v_old + fd * im * dt;  // Eq. 3.4
+        *v[c] = v_new;
+        f[c] = fr;
+        const double md = m[c] - alpha * std::abs(m[c]) * sign(*w[c]);
+        const double w_old = *w[c];
+        const double w_new = w_old + md * ii * dt;  // Eq. 3.5
+        *w[c] = w_new;
+        if constexpr (kEnergy) {
+          kinetic += 0.5 * mi * v_old * v_new + 0.5 / ii * w_old * w_new;
+          const double v_mid = 0.5 * (v_old + v_new), w_mid = 0.5 * (w_old + w_new);
+          local += (fr - fd) * v_mid * dt + (m[c] - md) * w_mid * dt;
+          external += fe[c] * v_mid * dt;
+        }
+      }
+      p.x[i] += p.vx[i] * dt;
+      p.y[i] += p.vy[i] * dt;
+      p.z[i] += p.vz[i] * dt;
+      p.fx[i] = f[0];
+      p.fy[i] = f[1];
+      p.fz[i] = f[2];
+      p.tx[i] = m[0];
+      p.ty[i] = m[1];
+      p.tz[i] = m[2];
+    }
+    if constexpr (kEnergy) {
+      sums_[t].kinetic += kinetic;
+      sums_[t].local += local;
+      sums_[t].external += external;
+    }
+  }
+  if constexpr (kEnergy) {
+    EnergyBudget& e = energy_;
+    double kinetic = 0.0, strain = 0.0;
+    for (const auto& s : sums_) {
+      kinetic += s.kinetic;
+      strain += s.strain;
+      e.contact_damping += s.damping;
+      e.friction += s.friction;
+      e.local_damping += s.local;
+      e.external_work += s.external;
+    }
+    e.kinetic = kinetic;
+    e.strain = strain;
+    if (!energy_started_)
+      e.initial = kinetic + strain;
+    energy_started_ = true;
+  }
+}
+
+std::size_t Simulation::bond_contacts(const BondParameters& bp, std::uint64_t seed) {
+  bp.check();
+  if (!set_up_)
+    setup();
+  neighbors_.build(particles_, domain_);
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const ParticleSystem& p = particles_;
+  const auto& start = neighbors_.start();
+  const auto& partner = neighbors_.partner();
+  std::size_t created = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_removed(i))
+      continue;
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+      const std::uint32_t j = partner[k];
+      const Vec3 d = p.position(j) + domain_.shift_vector(neighbors_.shift()[k]) - p.position(i);
+      const double gap = norm(d) - p.radius[i] - p.radius[j];
+      if (gap > bp.gap_tolerance)
+        continue;
+      if (bp.degree_of_bonding < 1.0 && u(rng) >= bp.degree_of_bonding)
+        continue;
+      bonds_.add(static_cast<std::uint32_t>(i), j, bp.properties(p.radius[i], p.radius[j], rng));
+      ++created;
+    }
+  }
+  // Bond stiffness lowers the critical time step.
+  const double dt_crit = critical_time_step();
+  if (dt_ > dt_crit) {
+    if (integration_.time_step > 0.0)
+      throw InputError("Integration/time step", number(integration_.time_step),
+                       "at most the critical time step with bonds " + number(dt_crit) + " s");
+    dt_ = integration_.safety_factor * dt_crit;
+  }
+  return created;
+}
+
+ContactStatistics Simulation::statistics() const {
+  ContactStatistics s;
+  for (const auto& t : sums_)
+    s.n_contacts += t.contacts;
+  for (const auto& w : walls_)
+    s.n_wall_contacts += static_cast<std::size_t>(w.n_contacts);
+  s.n_bonds = bonds_.n_intact();
+  return s;
+}
+
+void Simulation::for_each_contact(
+    const std::function<void(std::size_t, std::size_t, const Vec3&, const Vec3&)>& f) const {
+  const ParticleSystem& p = particles_;
+  const auto& start = neighbors_.start();
+  const auto& partner = neighbors_.partner();
+  const auto& shear = neighbors_.shear();
+  const double e_star = hertz_effective_modulus(contact_.young_modulus, contact_.poisson_ratio,
+                                                contact_.young_modulus, contact_.poisson_ratio);
+  const double g_star =
+      hertz_effective_shear_modulus(contact_.young_modulus, contact_.poisson_ratio,
+                                    contact_.young_modulus, contact_.poisson_ratio);
+  if (start.size() != p.size() + 1)
+    return;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+      const std::uint32_t j = partner[k];
+      const Vec3 d = p.position(j) + domain_.shift_vector(neighbors_.shift()[k]) - p.position(i);
+      const double dist = norm(d);
+      const double overlap = p.radius[i] + p.radius[j] - dist;
+      if (!(overlap > 0.0))
+        continue;
+      const Vec3 nrm = (1.0 / dist) * d;
+      double fn, ks;
+      if (contact_.law == ContactLaw::linear) {
+        const double kn = series_stiffness(p.stiffness[i], p.stiffness[j]);
+        fn = kn * overlap;
+        ks = contact_.shear_normal_ratio * kn;
+      } else {
+        const double r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+        fn = hertz_normal_force(e_star, r_star, overlap);
+        ks = 8.0 * g_star * std::sqrt(r_star * overlap);
+      }
+      const Vec3 force = -ks * shear[k] - fn * nrm;
+      const Vec3 point = p.position(i) + (p.radius[i] - 0.5 * overlap) * nrm;
+      f(i, j, point, force);
+    }
+  }
+}
+
+double Simulation::unbalanced_force_ratio() const {
+  double contact_sum = 0.0;
+  std::size_t n_c = 0;
+  for_each_contact([&](std::size_t, std::size_t, const Vec3&, const Vec3& force) {
+    contact_sum += norm(force);
+    ++n_c;
+  });
+  const ParticleSystem& p = particles_;
+  double res_sum = 0.0;
+  std::size_t n_p = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_removed(i) || p.is_fixed(i))
+      continue;
+    res_sum += norm(p.force(i));
+    ++n_p;
+  }
+  if (n_c == 0 || n_p == 0)
+    return 0.0;
+  return (res_sum / static_cast<double>(n_p)) / (contact_sum / static_cast<double>(n_c));
+}
+
+}  // namespace sandbridge::dem

@@ -1,0 +1,164 @@
+#pragma once
+// The DEM engine: particles, neighbour list, contact laws, parallel bonds, walls and the
+// explicit central-difference integrator with local non-viscous damping. One step is
+// find_contacts (list rebuilt when needed), compute_forces (pairs, bonds, walls, couplings) and
+// integrate (thesis Eq. 3.4-3.6).
+//
+// Threads: the contact and bond loops run over particles (bonds) in static OpenMP chunks; each
+// thread adds its forces into its own buffer and the buffers are summed in thread order in the
+// integration loop, so a run is bit-identical for the same thread count and differs only by
+// round-off between thread counts.
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "dem/contact/contact_law.h"
+#include "dem/contact/parallel_bond.h"
+#include "dem/core/domain.h"
+#include "dem/core/parameters.h"
+#include "dem/core/particles.h"
+#include "dem/neighbor/neighbor_list.h"
+#include "dem/wall/walls.h"
+
+namespace sandbridge::dem {
+
+/// A module that adds forces to particles every step (fluid couplings: seepage forces, water
+/// elements). apply() is called once per step before the contact forces; it may read the whole
+/// particle state and writes the external force arrays efx/efy/efz (enabled for it).
+class ForceCoupling {
+ public:
+  virtual ~ForceCoupling() = default;
+  virtual void apply(ParticleSystem& particles, double time, double dt) = 0;
+};
+
+struct IntegrationParameters {
+  static void declare_parameters(ParameterSchema& schema);
+  void parse_parameters(const ParameterValues& values);
+
+  double local_damping = 0.7;   ///< PFC local damping coefficient alpha (1)
+  double time_step = 0.0;       ///< s; 0 means safety_factor x critical
+  double safety_factor = 0.8;   ///< fraction of the critical time step used by default (1)
+  Vec3 gravity{0.0, 0.0, 0.0};  ///< m/s^2
+};
+
+/// Energy book-keeping (J), when enabled. Kinetic energy at the integer time from the product of
+/// the two half-step velocities, which the central-difference scheme conserves.
+struct EnergyBudget {
+  double kinetic = 0.0;
+  double strain = 0.0;           ///< contact and bond springs now
+  double contact_damping = 0.0;  ///< dissipated by dashpots, accumulated
+  double friction = 0.0;         ///< dissipated by slip, accumulated
+  double local_damping = 0.0;    ///< dissipated by local damping, accumulated
+  double external_work = 0.0;    ///< by gravity, external forces and moving walls, accumulated
+  double initial = 0.0;          ///< kinetic + strain when book-keeping started
+  /// (stored + dissipated - initial - external work) / max(initial + |external work|, tiny).
+  double balance_error() const;
+};
+
+struct ContactStatistics {
+  std::size_t n_contacts = 0;  ///< particle-particle contacts in overlap
+  std::size_t n_wall_contacts = 0;
+  std::size_t n_bonds = 0;  ///< intact bonds
+};
+
+class Simulation {
+ public:
+  Simulation();
+
+  static void declare_parameters(ParameterSchema& schema);
+  void parse_parameters(const ParameterValues& values);
+
+  ParticleSystem& particles() { return particles_; }
+  const ParticleSystem& particles() const { return particles_; }
+  Domain& domain() { return domain_; }
+  const Domain& domain() const { return domain_; }
+  ContactParameters& contact() { return contact_; }
+  IntegrationParameters& integration() { return integration_; }
+  NeighborList& neighbors() { return neighbors_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+  std::vector<Wall>& walls() { return walls_; }
+  BondSet& bonds() { return bonds_; }
+  const BondSet& bonds() const { return bonds_; }
+
+  /// Adds a sphere with the linear law's per-particle stiffness k = 4 R E_c (Eq. 4.31).
+  std::size_t add_particle(const Vec3& position, double radius, double density,
+                           std::uint8_t material = 0);
+  void add_coupling(ForceCoupling* coupling) { couplings_.push_back(coupling); }
+
+  void set_threads(int n_threads);
+  int threads() const { return n_threads_; }
+  void enable_energy(bool on);
+  const EnergyBudget& energy() const { return energy_; }
+
+  /// Critical time step (s): linear law min sqrt(m / k) over particles, with bond and wall
+  /// stiffness added (thesis Eq. 3.21); Hertz-Mindlin the Rayleigh time step.
+  double critical_time_step() const;
+  /// Builds the neighbour list and fixes the time step; throws InputError when the user's time
+  /// step exceeds the critical one. Call after adding particles and walls, before step().
+  void setup();
+  double time_step() const { return dt_; }
+  double time() const { return time_; }
+  long n_steps() const { return n_steps_; }
+
+  void step(long n = 1);
+  void find_contacts();
+  void compute_forces();
+  void integrate();
+
+  /// Bonds every pair in contact (or within the gap tolerance) with probability
+  /// degree_of_bonding; returns the number of bonds created.
+  std::size_t bond_contacts(const BondParameters& parameters, std::uint64_t seed);
+
+  ContactStatistics statistics() const;
+  /// Mean resultant force over mean contact force (1), PFC's unbalanced-force ratio.
+  double unbalanced_force_ratio() const;
+
+  /// Visits every particle-particle contact in overlap with its contact point and the elastic
+  /// force on i (N): f(i, j, contact_point, force_on_i).
+  void for_each_contact(
+      const std::function<void(std::size_t, std::size_t, const Vec3&, const Vec3&)>& f) const;
+
+ private:
+  template <ContactLaw L, bool kEnergy>
+  void compute_pair_forces();
+  template <bool kEnergy>
+  void compute_bond_forces();
+  template <bool kEnergy>
+  void compute_wall_forces();
+  template <bool kEnergy>
+  void integrate_impl();
+  void ensure_buffers();
+
+  ParticleSystem particles_;
+  Domain domain_;
+  ContactParameters contact_;
+  IntegrationParameters integration_;
+  NeighborList neighbors_;
+  BondSet bonds_;
+  std::vector<Wall> walls_;
+  std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per particle
+  std::vector<ForceCoupling*> couplings_;
+
+  int n_threads_ = 1;
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  long n_steps_ = 0;
+  bool set_up_ = false;
+  bool energy_on_ = false;
+  bool energy_started_ = false;
+  EnergyBudget energy_;
+  double zeta_ = 0.0;  // damping ratio from the restitution
+  // Extra force/torque buffers for threads 1..T-1, six arrays of N each.
+  std::vector<std::vector<double>> buffers_;
+  // Per-thread partial sums (energy terms, counters), summed in thread order.
+  struct alignas(64) ThreadSums {
+    double strain = 0.0, damping = 0.0, friction = 0.0, local = 0.0, external = 0.0, kinetic = 0.0;
+    std::size_t contacts = 0;
+  };
+  std::vector<ThreadSums> sums_;
+};
+
+}  // namespace sandbridge::dem

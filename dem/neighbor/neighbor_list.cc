@@ -1,0 +1,246 @@
+#include "dem/neighbor/neighbor_list.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace sandbridge::dem {
+
+void NeighborList::declare_parameters(ParameterSchema& s) {
+  s.enter_subsection("Neighbour search");
+  s.declare_real("skin fraction", 0.1, 0.0, 10.0, "1",
+                 "Verlet skin as a fraction of the largest particle diameter; the list is "
+                 "rebuilt when a particle has moved half of it.");
+  s.leave_subsection();
+}
+
+void NeighborList::parse_parameters(const ParameterValues& v_in) {
+  ParameterValues v = v_in;
+  v.enter_subsection("Neighbour search");
+  set_skin_fraction(v.get_real("skin fraction"));
+}
+
+void NeighborList::set_skin_fraction(double f) {
+  if (!(f > 0.0)) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.6g", f);
+    throw InputError("Neighbour search/skin fraction", b, "> 0");
+  }
+  skin_fraction_ = f;
+}
+
+long NeighborList::find(std::uint32_t i, std::uint32_t j) const {
+  if (i > j)
+    std::swap(i, j);
+  if (i + 1 >= start_.size())
+    return -1;
+  const auto b = partner_.begin() + start_[i], e = partner_.begin() + start_[i + 1];
+  const auto it = std::lower_bound(b, e, j);
+  if (it == e || *it != j)
+    return -1;
+  return static_cast<long>(it - partner_.begin());
+}
+
+double NeighborList::max_displacement_squared(const ParticleSystem& p) const {
+  const std::size_t n = p.size();
+  if (x0_.size() != n)
+    return 1.0e300;
+  double m = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
+    m = std::max(m, dx * dx + dy * dy + dz * dz);
+  }
+  return m;
+}
+
+bool NeighborList::needs_rebuild(const ParticleSystem& p) const {
+  return max_displacement_squared(p) > 0.25 * skin_ * skin_;
+}
+
+void NeighborList::build(ParticleSystem& p, const Domain& domain) {
+  const std::size_t n = p.size();
+  ++n_builds_;
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!p.is_removed(i))
+      r_max = std::max(r_max, p.radius[i]);
+  skin_ = skin_fraction_ * 2.0 * r_max;
+  const double cutoff = 2.0 * r_max + skin_;
+
+  // Wrap periodic coordinates into the box.
+  const Vec3 lo = domain.lower();
+  for (int a = 0; a < 3; ++a) {
+    if (!domain.periodic(a))
+      continue;
+    std::vector<double>& c = a == 0 ? p.x : a == 1 ? p.y : p.z;
+    const double l0 = a == 0 ? lo.x : a == 1 ? lo.y : lo.z;
+    const double L = domain.length(a);
+    for (std::size_t i = 0; i < n; ++i)
+      c[i] -= L * std::floor((c[i] - l0) / L);
+  }
+
+  // Cell grid: periodic axes span the box, others the particles' bounding box.
+  double origin[3], cell[3];
+  int nc[3];
+  const std::vector<double>* coord[3] = {&p.x, &p.y, &p.z};
+  const double n_cap = std::cbrt(2.0 * static_cast<double>(n) + 27.0);
+  for (int a = 0; a < 3; ++a) {
+    if (domain.periodic(a)) {
+      const double L = domain.length(a);
+      nc[a] = static_cast<int>(std::floor(L / cutoff));
+      if (nc[a] < 3) {
+        char b[96];
+        std::snprintf(b, sizeof b, "%.6g m", L);
+        throw InputError(std::string("Domain/periodic ") + "xyz"[a], b,
+                         "a periodic length of at least 3 neighbour cutoffs (3 x " +
+                             std::to_string(cutoff) + " m)");
+      }
+      origin[a] = a == 0 ? lo.x : a == 1 ? lo.y : lo.z;
+      cell[a] = L / nc[a];
+    } else {
+      double mn = 1e300, mx = -1e300;
+      for (std::size_t i = 0; i < n; ++i) {
+        mn = std::min(mn, (*coord[a])[i]);
+        mx = std::max(mx, (*coord[a])[i]);
+      }
+      if (n == 0)
+        mn = mx = 0.0;
+      const double extent = mx - mn;
+      nc[a] = std::max(1, static_cast<int>(std::min(extent / cutoff, n_cap)));
+      origin[a] = mn;
+      cell[a] = std::max(cutoff, extent / nc[a]);
+    }
+  }
+  const std::size_t n_cells = static_cast<std::size_t>(nc[0]) * nc[1] * nc[2];
+  auto cell_coord = [&](double c, int a) {
+    int k = static_cast<int>(std::floor((c - origin[a]) / cell[a]));
+    return std::min(std::max(k, 0), nc[a] - 1);
+  };
+  cell_of_.resize(n);
+  cell_start_.assign(n_cells + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t c = static_cast<std::uint32_t>(
+        (static_cast<std::size_t>(cell_coord(p.z[i], 2)) * nc[1] + cell_coord(p.y[i], 1)) * nc[0] +
+        cell_coord(p.x[i], 0));
+    cell_of_[i] = c;
+    if (!p.is_removed(i))
+      ++cell_start_[c + 1];
+  }
+  for (std::size_t c = 0; c < n_cells; ++c)
+    cell_start_[c + 1] += cell_start_[c];
+  cell_members_.resize(cell_start_[n_cells]);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+      if (!p.is_removed(i))
+        cell_members_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
+  // Visits the candidate partners j > i of particle i with their image shift.
+  auto visit = [&](std::size_t i, auto&& emit) {
+    if (p.is_removed(i))
+      return;
+    const std::uint32_t c = cell_of_[i];
+    const int cx = static_cast<int>(c % nc[0]);
+    const int cy = static_cast<int>((c / nc[0]) % nc[1]);
+    const int cz = static_cast<int>(c / (static_cast<std::size_t>(nc[0]) * nc[1]));
+    const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+    for (int dz = -1; dz <= 1; ++dz) {
+      int kz = cz + dz, sz = 0;
+      if (kz < 0 || kz >= nc[2]) {
+        if (!domain.periodic(2))
+          continue;
+        sz = kz < 0 ? -1 : 1;
+        kz -= sz * nc[2];
+      }
+      for (int dy = -1; dy <= 1; ++dy) {
+        int ky = cy + dy, sy = 0;
+        if (ky < 0 || ky >= nc[1]) {
+          if (!domain.periodic(1))
+            continue;
+          sy = ky < 0 ? -1 : 1;
+          ky -= sy * nc[1];
+        }
+        for (int dx = -1; dx <= 1; ++dx) {
+          int kx = cx + dx, sx = 0;
+          if (kx < 0 || kx >= nc[0]) {
+            if (!domain.periodic(0))
+              continue;
+            sx = kx < 0 ? -1 : 1;
+            kx -= sx * nc[0];
+          }
+          const std::uint8_t s = Domain::shift_index(sx, sy, sz);
+          const Vec3& sv = domain.shift_vector(s);
+          const std::size_t k = (static_cast<std::size_t>(kz) * nc[1] + ky) * nc[0] + kx;
+          for (std::uint32_t m = cell_start_[k]; m < cell_start_[k + 1]; ++m) {
+            const std::uint32_t j = cell_members_[m];
+            if (j <= i)
+              continue;
+            const double ddx = p.x[j] + sv.x - xi, ddy = p.y[j] + sv.y - yi,
+                         ddz = p.z[j] + sv.z - zi;
+            const double rc = ri + p.radius[j] + skin_;
+            if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc)
+              emit(j, s);
+          }
+        }
+      }
+    }
+  };
+
+  std::vector<std::uint32_t> new_start(n + 1, 0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t count = 0;
+    visit(i, [&](std::uint32_t, std::uint8_t) { ++count; });
+    new_start[i + 1] = count;
+  }
+  for (std::size_t i = 0; i < n; ++i)
+    new_start[i + 1] += new_start[i];
+  const std::size_t n_new = new_start[n];
+  std::vector<std::uint32_t> new_partner(n_new);
+  std::vector<std::uint8_t> new_shift(n_new);
+  std::vector<Vec3> new_shear(n_new);
+  const bool have_old = start_.size() == n + 1;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t k = new_start[i];
+    visit(i, [&](std::uint32_t j, std::uint8_t s) {
+      // Insertion keeps the segment sorted by partner.
+      std::uint32_t m = k++;
+      while (m > new_start[i] && new_partner[m - 1] > j) {
+        new_partner[m] = new_partner[m - 1];
+        new_shift[m] = new_shift[m - 1];
+        --m;
+      }
+      new_partner[m] = j;
+      new_shift[m] = s;
+    });
+    // Carry histories over by merging the sorted old and new segments.
+    std::uint32_t a = new_start[i];
+    const std::uint32_t a_end = new_start[i + 1];
+    if (have_old) {
+      for (std::uint32_t b = start_[i]; b < start_[i + 1] && a < a_end;) {
+        if (partner_[b] < new_partner[a]) {
+          ++b;
+        } else if (partner_[b] > new_partner[a]) {
+          new_shear[a++] = Vec3{};
+        } else {
+          new_shear[a++] = shear_[b++];
+        }
+      }
+    }
+    for (; a < a_end; ++a)
+      new_shear[a] = Vec3{};
+  }
+  start_.swap(new_start);
+  partner_.swap(new_partner);
+  shift_.swap(new_shift);
+  shear_.swap(new_shear);
+  x0_ = p.x;
+  y0_ = p.y;
+  z0_ = p.z;
+}
+
+}  // namespace sandbridge::dem

@@ -1,0 +1,182 @@
+// Parallel bond (Potyondy & Cundall 2004) in pure tension, shear, bending and twisting: the
+// bond force and moment at every step against the closed form, and the failure step and mode
+// against the strength, within 1e-6 relative.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "dem/contact/parallel_bond.h"
+#include "dem/core/simulation.h"
+#include "test_helpers.h"
+
+namespace sandbridge::dem {
+namespace {
+
+constexpr double kR = 1.0e-3;
+constexpr double kKn = 2.0e13, kKs = 1.0e13;  // Pa/m
+constexpr double kDt = 1.0e-8;
+
+BondParameters bond_parameters(double sigma_c, double tau_c, double lambda) {
+  BondParameters b;
+  b.normal_stiffness = kKn;
+  b.shear_stiffness = kKs;
+  b.normal_strength = sigma_c;
+  b.shear_strength = tau_c;
+  b.radius_multiplier_min = b.radius_multiplier_max = lambda;
+  return b;
+}
+
+// Two touching spheres on x, both fixed (kinematics prescribed), bonded.
+void two_bonded_spheres(Simulation& sim, const BondParameters& b) {
+  testing::make_undamped(sim);
+  sim.add_particle({0, 0, 0}, kR, 2650);
+  sim.add_particle({2 * kR, 0, 0}, kR, 2650);
+  sim.particles().flags[0] |= flag_fixed;
+  sim.particles().flags[1] |= flag_fixed;
+  sim.integration().time_step = kDt;
+  sim.setup();
+  ASSERT_EQ(sim.bond_contacts(b, 1), 1u);
+}
+
+double rel(double a, double b) {
+  return std::abs(a - b) / std::abs(b);
+}
+
+TEST(ParallelBond, PureTension) {
+  const double lambda = 0.8, v = 0.01;  // each sphere moves apart at v
+  const double rb = lambda * kR, area = M_PI * rb * rb;
+  // Strength reached half-way through step 100.5 of the separation 2 v dt per step.
+  const double sigma_c = kKn * 2.0 * v * kDt * 100.5;
+  Simulation sim;
+  two_bonded_spheres(sim, bond_parameters(sigma_c, 1e300, lambda));
+  sim.particles().set_velocity(0, {-v, 0, 0});
+  sim.particles().set_velocity(1, {v, 0, 0});
+  for (int k = 1; k <= 100; ++k) {
+    sim.step(1);
+    // The increments use the relative velocity: after k steps the bond has opened 2 v k dt
+    // (Potyondy & Cundall 2004, Eq. 7); the force on sphere 0 points to sphere 1 (+x).
+    const double opening = 2.0 * v * k * kDt;
+    const BondState& s = sim.bonds().state[0];
+    EXPECT_LT(rel(-s.fn, kKn * area * opening), 1e-6) << "step " << k;
+    EXPECT_LT(rel(sim.particles().fx[0], kKn * area * opening), 1e-6) << "step " << k;
+    EXPECT_LT(rel(parallel_bond_stress(sim.bonds().properties[0], s).sigma_max, kKn * opening),
+              1e-6);
+    ASSERT_EQ(sim.bonds().broken[0], 0) << "broke early at step " << k;
+  }
+  // Step 101 takes the tensile stress to 101/100.5 sigma_c: the bond breaks there.
+  sim.step(1);
+  ASSERT_EQ(sim.bonds().broken[0], 1);
+  ASSERT_EQ(sim.bonds().breaks.size(), 1u);
+  EXPECT_EQ(sim.bonds().breaks[0].mode, BondFailure::tension);
+  EXPECT_NEAR(sim.bonds().breaks[0].position.x, kR, 1e-9);
+  EXPECT_EQ(sim.particles().fx[0], 0.0);  // no bond and no contact left
+}
+
+TEST(ParallelBond, PureShear) {
+  const double lambda = 1.0, v = 0.01;
+  const double rb = lambda * kR, area = M_PI * rb * rb;
+  const double tau_c = kKs * 2.0 * v * kDt * 50.5;
+  Simulation sim;
+  two_bonded_spheres(sim, bond_parameters(1e300, tau_c, lambda));
+  sim.particles().set_velocity(0, {0, -v, 0});
+  sim.particles().set_velocity(1, {0, v, 0});
+  for (int k = 1; k <= 50; ++k) {
+    sim.step(1);
+    const BondState& s = sim.bonds().state[0];
+    // First-order update: the shear displacement accumulates 2 v dt per step on the rotating
+    // plane; the rotation of the plane is second order (1e-10 here), inside the tolerance.
+    EXPECT_LT(std::abs(norm(s.fs) - kKs * area * 2.0 * v * k * kDt),
+              1e-6 * kKs * area * 2.0 * v * k * kDt)
+        << "step " << k;
+    ASSERT_EQ(sim.bonds().broken[0], 0) << "step " << k;
+  }
+  sim.step(1);
+  ASSERT_EQ(sim.bonds().broken[0], 1);
+  EXPECT_EQ(sim.bonds().breaks[0].mode, BondFailure::shear);
+}
+
+TEST(ParallelBond, PureBending) {
+  const double lambda = 0.5, w = 2.0;  // rad/s, opposite spins about y
+  const double rb = lambda * kR, inertia = M_PI * std::pow(rb, 4) / 4.0;
+  const double sigma_c = kKn * rb * 2.0 * w * kDt * 80.5;  // sigma_max = kn_bar R_bar theta
+  Simulation sim;
+  two_bonded_spheres(sim, bond_parameters(sigma_c, 1e300, lambda));
+  sim.particles().set_spin(0, {0, -w, 0});
+  sim.particles().set_spin(1, {0, w, 0});
+  for (int k = 1; k <= 80; ++k) {
+    sim.step(1);
+    const BondState& s = sim.bonds().state[0];
+    const double theta = 2.0 * w * k * kDt;
+    EXPECT_LT(rel(s.ms.y, kKn * inertia * theta), 1e-6) << "step " << k;  // M_s = kn_bar I theta
+    EXPECT_LT(norm(s.fs) + std::abs(s.fn), 1e-20);
+    EXPECT_LT(rel(parallel_bond_stress(sim.bonds().properties[0], s).sigma_max, kKn * rb * theta),
+              1e-6);
+    EXPECT_LT(rel(sim.particles().ty[0], kKn * inertia * theta), 1e-6);
+    ASSERT_EQ(sim.bonds().broken[0], 0) << "step " << k;
+  }
+  sim.step(1);
+  ASSERT_EQ(sim.bonds().broken[0], 1);
+  EXPECT_EQ(sim.bonds().breaks[0].mode, BondFailure::tension);
+}
+
+TEST(ParallelBond, PureTwisting) {
+  const double lambda = 1.0, w = 2.0;  // opposite spins about the bond axis x
+  const double rb = lambda * kR, polar = M_PI * std::pow(rb, 4) / 2.0;
+  const double tau_c = kKs * rb * 2.0 * w * kDt * 60.5;  // tau_max = ks_bar R_bar theta
+  Simulation sim;
+  two_bonded_spheres(sim, bond_parameters(1e300, tau_c, lambda));
+  sim.particles().set_spin(0, {w, 0, 0});
+  sim.particles().set_spin(1, {-w, 0, 0});
+  for (int k = 1; k <= 60; ++k) {
+    sim.step(1);
+    const BondState& s = sim.bonds().state[0];
+    const double theta = 2.0 * w * k * kDt;
+    EXPECT_LT(rel(-s.mn, kKs * polar * theta), 1e-6) << "step " << k;
+    EXPECT_LT(rel(parallel_bond_stress(sim.bonds().properties[0], s).tau_max, kKs * rb * theta),
+              1e-6);
+    ASSERT_EQ(sim.bonds().broken[0], 0) << "step " << k;
+  }
+  sim.step(1);
+  ASSERT_EQ(sim.bonds().broken[0], 1);
+  EXPECT_EQ(sim.bonds().breaks[0].mode, BondFailure::shear);
+}
+
+TEST(ParallelBond, CompressionReducesTension) {
+  BondProperties b;
+  b.normal_stiffness = kKn;
+  b.shear_stiffness = kKs;
+  b.radius = kR;
+  b.normal_strength = b.shear_strength = 1e300;
+  BondState s;
+  s.fn = 10.0;  // compression
+  s.ms = {0, 1e-3, 0};
+  const BondStress st = parallel_bond_stress(b, s);
+  EXPECT_NEAR(st.sigma_max, -10.0 / b.area() + 1e-3 * kR / b.inertia(), 1e-6);
+}
+
+TEST(ParallelBond, DegreeOfBondingAndRandomRadius) {
+  // A line of 201 touching spheres: 200 contacts, about 30 % bonded, multipliers in [0.2, 1].
+  Simulation sim;
+  for (int i = 0; i < 201; ++i)
+    sim.add_particle({2.0 * kR * i, 0, 0}, kR, 2650);
+  sim.setup();
+  BondParameters b = bond_parameters(1e7, 1e7, 1.0);
+  b.radius_multiplier_min = 0.2;
+  b.degree_of_bonding = 0.3;
+  b.gap_tolerance = 1e-9;
+  const std::size_t n = sim.bond_contacts(b, 42);
+  EXPECT_GT(n, 40u);
+  EXPECT_LT(n, 80u);
+  for (const auto& p : sim.bonds().properties) {
+    EXPECT_GE(p.radius, 0.2 * kR);
+    EXPECT_LE(p.radius, kR);
+  }
+  Simulation again;
+  for (int i = 0; i < 201; ++i)
+    again.add_particle({2.0 * kR * i, 0, 0}, kR, 2650);
+  again.setup();
+  EXPECT_EQ(again.bond_contacts(b, 42), n);  // seeded: reproducible
+}
+
+}  // namespace
+}  // namespace sandbridge::dem

@@ -1,0 +1,119 @@
+// Invariance: one and two threads agree within round-off; the same thread count is
+// bit-identical. Neighbour list equals the brute-force pair search in a periodic box.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "dem/core/simulation.h"
+
+namespace sandbridge::dem {
+namespace {
+
+constexpr double kR = 0.5e-3;
+
+// n^3 spheres on a jittered simple cubic lattice in a periodic box, slightly overlapping, with
+// random velocities.
+void lattice(Simulation& sim, int n, std::uint64_t seed) {
+  const double a = 1.998 * kR;  // 0.1 % overlap on the lattice
+  sim.domain().set({0, 0, 0}, {n * a, n * a, n * a}, {true, true, true});
+  sim.contact().contact_modulus = 1.4e7 / (2.0 * kR);  // contact kn = 1.4e7 N/m
+  sim.contact().friction = 0.5;
+  sim.contact().restitution = 0.5;
+  sim.integration().local_damping = 0.0;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const auto p = sim.add_particle(
+            {(i + 0.5) * a + 0.002 * kR * u(rng), (j + 0.5) * a + 0.002 * kR * u(rng),
+             (k + 0.5) * a + 0.002 * kR * u(rng)},
+            kR, 2650);
+        sim.particles().set_velocity(p, {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)});
+      }
+}
+
+std::vector<double> run(int threads, int steps) {
+  Simulation sim;
+  lattice(sim, 10, 7);
+  sim.set_threads(threads);
+  const double m = 2650 * 4.0 / 3.0 * M_PI * kR * kR * kR;
+  sim.integration().time_step = 0.2 * std::sqrt(m / 1.4e7);  // as the benchmark
+  sim.setup();
+  sim.step(steps);
+  std::vector<double> out;
+  const auto& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (double v : {p.x[i], p.y[i], p.z[i], p.vx[i], p.wz[i]})
+      out.push_back(v);
+  return out;
+}
+
+TEST(Threads, SameThreadCountIsBitIdentical) {
+  EXPECT_EQ(run(2, 300), run(2, 300));
+}
+
+TEST(Threads, OneAndTwoThreadsAgreeWithinRoundOff) {
+  const std::vector<double> a = run(1, 300), b = run(2, 300);
+  ASSERT_EQ(a.size(), b.size());
+  double worst_position = 0.0, worst_velocity = 0.0;
+  for (std::size_t k = 0; k < a.size(); k += 5) {
+    for (int c = 0; c < 3; ++c)
+      worst_position = std::max(worst_position, std::abs(a[k + c] - b[k + c]));
+    worst_velocity = std::max(worst_velocity, std::abs(a[k + 3] - b[k + 3]));
+  }
+  EXPECT_LT(worst_position, 1e-12 * kR);   // round-off only: 1e-12 of a radius
+  EXPECT_LT(worst_velocity, 1e-9 * 0.01);  // 1e-9 of the initial speed
+}
+
+TEST(NeighborList, MatchesBruteForceInPeriodicBox) {
+  Simulation sim;
+  lattice(sim, 8, 3);
+  sim.setup();
+  sim.step(200);  // particles have moved, the list has been rebuilt at least once or not
+  sim.neighbors().build(sim.particles(), sim.domain());
+  const auto& p = sim.particles();
+  const double cut = sim.neighbors().skin();
+  std::set<std::pair<std::uint32_t, std::uint32_t>> brute, listed;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      const Vec3 d = sim.domain().minimum_image(p.position(j) - p.position(i));
+      if (norm(d) < p.radius[i] + p.radius[j] + cut)
+        brute.insert({i, j});
+    }
+  const auto& nl = sim.neighbors();
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t k = nl.start()[i]; k < nl.start()[i + 1]; ++k)
+      listed.insert({i, nl.partner()[k]});
+  EXPECT_EQ(brute, listed);
+  EXPECT_GT(sim.statistics().n_contacts, p.size());  // overlapping lattice: many contacts
+}
+
+TEST(NeighborList, HistoryCarriesOverARebuild) {
+  Simulation sim;
+  lattice(sim, 6, 5);
+  sim.setup();
+  sim.step(50);
+  const auto before = sim.neighbors().shear();
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  const auto& nl = sim.neighbors();
+  for (std::uint32_t i = 0; i < sim.particles().size(); ++i)
+    for (std::uint32_t k = nl.start()[i]; k < nl.start()[i + 1]; ++k)
+      pairs.push_back({i, nl.partner()[k]});
+  sim.neighbors().set_skin_fraction(0.2);  // a different list
+  sim.neighbors().build(sim.particles(), sim.domain());
+  std::size_t nonzero = 0;
+  for (std::size_t m = 0; m < pairs.size(); ++m) {
+    const long k = sim.neighbors().find(pairs[m].first, pairs[m].second);
+    ASSERT_GE(k, 0);
+    EXPECT_EQ(norm(sim.neighbors().shear()[static_cast<std::size_t>(k)] - before[m]), 0.0);
+    if (norm(before[m]) > 0.0)
+      ++nonzero;
+  }
+  EXPECT_GT(nonzero, 0u);
+}
+
+}  // namespace
+}  // namespace sandbridge::dem
