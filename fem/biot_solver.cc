@@ -1,0 +1,867 @@
+#include "fem/biot_solver.h"
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_renumbering.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q.h>
+#include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
+#include <deal.II/grid/grid_tools_cache.h>
+#include <deal.II/grid/manifold_lib.h>
+#include <deal.II/grid/tria.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/sparse_direct.h>
+#include <deal.II/lac/sparse_matrix.h>
+#include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/vector.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/data_postprocessor.h>
+#include <deal.II/numerics/vector_tools.h>
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "fem/material/linear_poroelastic.h"
+
+namespace sandbridge::fem {
+
+using namespace dealii;
+
+namespace {
+
+/// Axis of the outward normal on an axis-aligned named boundary, or -1.
+int normal_axis(BoundaryId id, int dim) {
+  switch (id) {
+    case BoundaryId::symmetry_x:
+    case BoundaryId::left:
+    case BoundaryId::right:
+      return 0;
+    case BoundaryId::symmetry_y:
+    case BoundaryId::front:
+    case BoundaryId::back:
+      return 1;
+    case BoundaryId::bottom:
+    case BoundaryId::top:
+      return dim - 1;
+    default:
+      return -1;
+  }
+}
+
+/// Sign of the outward normal along normal_axis.
+double normal_sign(BoundaryId id) {
+  switch (id) {
+    case BoundaryId::right:
+    case BoundaryId::back:
+    case BoundaryId::top:
+      return 1.0;
+    default:
+      return -1.0;
+  }
+}
+
+template <int dim>
+std::array<double, 3> to_array(const Point<dim>& p) {
+  std::array<double, 3> a{{0.0, 0.0, 0.0}};
+  for (int d = 0; d < dim; ++d) {
+    a[d] = p[d];
+  }
+  return a;
+}
+
+/// Radial node positions from r_in to r_out.
+std::vector<double> radial_nodes(const MeshParameters& m) {
+  std::vector<double> r(m.n_radial_cells + 1);
+  for (unsigned int i = 0; i <= m.n_radial_cells; ++i) {
+    const double s = static_cast<double>(i) / m.n_radial_cells;
+    r[i] = m.geometric_radial_spacing
+               ? m.inner_radius * std::pow(m.outer_radius / m.inner_radius, s)
+               : m.inner_radius + s * (m.outer_radius - m.inner_radius);
+  }
+  r.back() = m.outer_radius;
+  return r;
+}
+
+void make_annulus_2d(const MeshParameters& m, Triangulation<2>& tria) {
+  const bool full = m.geometry == Geometry::annulus;
+  const auto r = radial_nodes(m);
+  const unsigned int n_r = m.n_radial_cells;
+  const unsigned int n_t = m.n_circumferential_cells * (full ? 4 : 1);
+  const unsigned int n_t_nodes = full ? n_t : n_t + 1;
+  const double dtheta = (full ? 2.0 * M_PI : 0.5 * M_PI) / n_t;
+  std::vector<Point<2>> vertices;
+  for (unsigned int j = 0; j < n_t_nodes; ++j) {
+    for (unsigned int i = 0; i <= n_r; ++i) {
+      double theta = j * dtheta;
+      double c = std::cos(theta), s = std::sin(theta);
+      if (!full && j == n_t) {
+        c = 0.0;
+        s = 1.0;
+      }
+      vertices.emplace_back(r[i] * c, r[i] * s);
+    }
+  }
+  auto vertex = [&](unsigned int i, unsigned int j) { return (j % n_t_nodes) * (n_r + 1) + i; };
+  std::vector<CellData<2>> cells;
+  for (unsigned int j = 0; j < n_t; ++j) {
+    for (unsigned int i = 0; i < n_r; ++i) {
+      CellData<2> cell;
+      cell.vertices = {vertex(i, j), vertex(i + 1, j), vertex(i, j + 1), vertex(i + 1, j + 1)};
+      cells.push_back(cell);
+    }
+  }
+  tria.create_triangulation(vertices, cells, SubCellData());
+}
+
+template <int dim>
+void set_boundary_ids(const MeshParameters& m, Triangulation<dim>& tria) {
+  const double scale =
+      m.geometry == Geometry::column ? std::max(m.width, m.height) : m.outer_radius;
+  const double tol = 1e-8 * scale;
+  const double top = m.height;
+  for (const auto& cell : tria.active_cell_iterators()) {
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary()) {
+        continue;
+      }
+      const Point<dim> c = cell->face(f)->center();
+      BoundaryId id;
+      if (m.geometry == Geometry::column) {
+        const double v = c[dim - 1];
+        if (std::abs(v) < tol) {
+          id = BoundaryId::bottom;
+        } else if (std::abs(v - top) < tol) {
+          id = BoundaryId::top;
+        } else if (std::abs(c[0]) < tol) {
+          id = BoundaryId::left;
+        } else if (std::abs(c[0] - m.width) < tol) {
+          id = BoundaryId::right;
+        } else if (std::abs(c[1]) < tol) {
+          id = BoundaryId::front;
+        } else {
+          id = BoundaryId::back;
+        }
+      } else {
+        const double radius = std::hypot(c[0], c[1]);
+        if (dim == 3 && std::abs(c[dim - 1]) < tol) {
+          id = BoundaryId::bottom;
+        } else if (dim == 3 && std::abs(c[dim - 1] - top) < tol) {
+          id = BoundaryId::top;
+        } else if (m.geometry == Geometry::quarter_annulus && std::abs(c[0]) < tol) {
+          id = BoundaryId::symmetry_x;
+        } else if (m.geometry == Geometry::quarter_annulus && std::abs(c[1]) < tol) {
+          id = BoundaryId::symmetry_y;
+        } else if (radius < 0.5 * (m.inner_radius + m.outer_radius)) {
+          id = m.inner_boundary_is_interface ? BoundaryId::interface : BoundaryId::well;
+        } else {
+          id = BoundaryId::outer;
+        }
+      }
+      cell->face(f)->set_boundary_id(static_cast<types::boundary_id>(id));
+    }
+  }
+}
+
+template <int dim>
+void make_mesh(const MeshParameters& m, Triangulation<dim>& tria);
+
+template <>
+void make_mesh<2>(const MeshParameters& m, Triangulation<2>& tria) {
+  if (m.geometry == Geometry::column) {
+    GridGenerator::subdivided_hyper_rectangle(tria, {m.n_width_cells, m.n_height_cells},
+                                              Point<2>(0.0, 0.0), Point<2>(m.width, m.height));
+  } else {
+    make_annulus_2d(m, tria);
+    tria.set_all_manifold_ids(0);
+    tria.set_manifold(0, SphericalManifold<2>(Point<2>()));
+  }
+  set_boundary_ids(m, tria);
+  tria.refine_global(m.global_refinements);
+}
+
+template <>
+void make_mesh<3>(const MeshParameters& m, Triangulation<3>& tria) {
+  if (m.geometry == Geometry::column) {
+    GridGenerator::subdivided_hyper_rectangle(
+        tria, {m.n_width_cells, m.n_width_cells, m.n_height_cells}, Point<3>(0.0, 0.0, 0.0),
+        Point<3>(m.width, m.width, m.height));
+  } else {
+    Triangulation<2> flat;
+    make_annulus_2d(m, flat);
+    GridGenerator::extrude_triangulation(flat, m.n_height_cells + 1, m.height, tria);
+    tria.set_all_manifold_ids(0);
+    tria.set_manifold(0, CylindricalManifold<3>(2));
+  }
+  set_boundary_ids(m, tria);
+  tria.refine_global(m.global_refinements);
+}
+
+/// Total stress (tension positive) from strain and pressure; zz is filled in 2D plane strain.
+struct StressState {
+  double s[3][3];
+};
+
+template <int dim>
+StressState total_stress(const Tensor<2, dim>& grad_u, double p, const MaterialParameters& mat,
+                         const InitialState& init) {
+  const double lambda = mat.lame_lambda();
+  const double shear = mat.shear_modulus();
+  const double alpha = mat.biot_coefficient;
+  double trace = 0.0;
+  for (int d = 0; d < dim; ++d) {
+    trace += grad_u[d][d];
+  }
+  StressState st{};
+  const double s0[3] = {-init.sigma_H, -init.sigma_h, -init.sigma_v};
+  const double dp = p - init.pore_pressure;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      double eps = 0.0;
+      if (i < dim && j < dim) {
+        eps = 0.5 * (grad_u[i][j] + grad_u[j][i]);
+      }
+      st.s[i][j] = 2.0 * shear * eps;
+      if (i == j) {
+        st.s[i][j] += s0[i] + lambda * trace - alpha * dp;
+      }
+    }
+  }
+  return st;
+}
+
+/// Compression-positive Voigt arrays (xx yy zz xy xz yz): total and effective (sigma - alpha p).
+void to_voigt(const StressState& st, double p, double alpha, std::array<double, 6>& total,
+              std::array<double, 6>& effective) {
+  const int ij[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+  for (int k = 0; k < 6; ++k) {
+    total[k] = -st.s[ij[k][0]][ij[k][1]];
+    effective[k] = total[k] - (k < 3 ? alpha * p : 0.0);
+  }
+}
+
+template <int dim>
+class StressPostprocessor : public DataPostprocessor<dim> {
+ public:
+  StressPostprocessor(const MaterialParameters& mat, const InitialState& init)
+      : mat_(mat), init_(init) {}
+
+  std::vector<std::string> get_names() const override {
+    std::vector<std::string> names;
+    for (const std::string kind : {"total_stress_", "effective_stress_"}) {
+      for (const std::string c : {"xx", "yy", "zz", "xy", "xz", "yz"}) {
+        names.push_back(kind + c);
+      }
+    }
+    return names;
+  }
+  std::vector<DataComponentInterpretation::DataComponentInterpretation>
+  get_data_component_interpretation() const override {
+    return std::vector<DataComponentInterpretation::DataComponentInterpretation>(
+        12, DataComponentInterpretation::component_is_scalar);
+  }
+  UpdateFlags get_needed_update_flags() const override { return update_values | update_gradients; }
+
+  void evaluate_vector_field(const DataPostprocessorInputs::Vector<dim>& inputs,
+                             std::vector<Vector<double>>& computed) const override {
+    for (std::size_t q = 0; q < inputs.solution_values.size(); ++q) {
+      Tensor<2, dim> grad_u;
+      for (int d = 0; d < dim; ++d) {
+        grad_u[d] = inputs.solution_gradients[q][d];
+      }
+      const double p = inputs.solution_values[q][dim];
+      std::array<double, 6> total, effective;
+      to_voigt(total_stress<dim>(grad_u, p, mat_, init_), p, mat_.biot_coefficient, total,
+               effective);
+      for (int k = 0; k < 6; ++k) {
+        computed[q][k] = total[k];
+        computed[q][6 + k] = effective[k];
+      }
+    }
+  }
+
+ private:
+  MaterialParameters mat_;
+  InitialState init_;
+};
+
+}  // namespace
+
+template <int dim>
+struct BiotSolver<dim>::Impl {
+  BiotParameters prm;
+  Triangulation<dim> tria;
+  std::unique_ptr<MappingQ<dim>> mapping;
+  std::unique_ptr<FESystem<dim>> fe;
+  DoFHandler<dim> dof_handler;
+  unsigned int degree_u = 2;
+  std::size_t n_u = 0;
+  AffineConstraints<double> constraints;
+  SparsityPattern sparsity;
+  SparseMatrix<double> matrix;
+  Vector<double> rhs, solution, old_solution;
+  SparseDirectUMFPACK direct;
+  bool factorized = false;
+  std::array<double, 3> matrix_key{{-1.0, -1.0, -1.0}};
+  /// Rigid platens: master dof and the normal force on it.
+  std::vector<std::pair<types::global_dof_index, double>> platen_forces;
+  double time = 0.0;
+  mutable std::unique_ptr<GridTools::Cache<dim>> cache;
+
+  explicit Impl(BiotParameters p) : prm(std::move(p)) {}
+
+  void setup();
+  void setup_constraints();
+  void assemble(double c_storage, double c_coupling, double c_flow);
+  void solve_linear();
+  void step(double c_storage, double c_coupling, double c_flow);
+};
+
+template <int dim>
+void BiotSolver<dim>::Impl::setup() {
+  make_mesh<dim>(prm.mesh, tria);
+  degree_u = prm.solver.element == Element::taylor_hood ? 2 : 1;
+  mapping = std::make_unique<MappingQ<dim>>(prm.mesh.geometry == Geometry::column ? 1 : 2);
+  fe = std::make_unique<FESystem<dim>>(FE_Q<dim>(degree_u), dim, FE_Q<dim>(1), 1);
+  dof_handler.reinit(tria);
+  dof_handler.distribute_dofs(*fe);
+  DoFRenumbering::Cuthill_McKee(dof_handler);
+  std::vector<unsigned int> block_component(dim + 1, 0);
+  block_component[dim] = 1;
+  DoFRenumbering::component_wise(dof_handler, block_component);
+  const auto per_block = DoFTools::count_dofs_per_fe_block(dof_handler, block_component);
+  n_u = per_block[0];
+
+  solution.reinit(dof_handler.n_dofs());
+  old_solution.reinit(dof_handler.n_dofs());
+  rhs.reinit(dof_handler.n_dofs());
+  const FEValuesExtractors::Scalar pressure(dim);
+  const IndexSet p_dofs = DoFTools::extract_dofs(dof_handler, fe->component_mask(pressure));
+  for (const auto i : p_dofs) {
+    solution[i] = prm.initial.pore_pressure;
+  }
+  old_solution = solution;
+  setup_constraints();
+}
+
+template <int dim>
+void BiotSolver<dim>::Impl::setup_constraints() {
+  constraints.clear();
+  const FEValuesExtractors::Vector displacement(0);
+  const FEValuesExtractors::Scalar pressure(dim);
+  const ComponentMask u_mask = fe->component_mask(displacement);
+  const ComponentMask p_mask = fe->component_mask(pressure);
+  const std::string mech_entry = "FEM boundary conditions/Mechanical";
+  platen_forces.clear();
+
+  for (const auto& c : prm.boundary.mechanical) {
+    const auto id = static_cast<types::boundary_id>(c.boundary);
+    const int axis = normal_axis(c.boundary, dim);
+    if ((c.type == MechanicalType::roller || c.type == MechanicalType::rigid_platen) && axis < 0) {
+      throw std::invalid_argument(not_allowed(mech_entry, boundary_name(c.boundary),
+                                              "roller and rigid platen need a plane boundary "
+                                              "(symmetry, column sides, bottom or top)"));
+    }
+    if (c.type == MechanicalType::fixed) {
+      VectorTools::interpolate_boundary_values(
+          *mapping, dof_handler, id, Functions::ZeroFunction<dim>(dim + 1), constraints, u_mask);
+    } else if (c.type == MechanicalType::roller || c.type == MechanicalType::displacement) {
+      const unsigned int comp =
+          c.type == MechanicalType::roller ? static_cast<unsigned int>(axis) : c.component;
+      std::vector<double> values(dim + 1, 0.0);
+      values[comp] = c.type == MechanicalType::roller ? 0.0 : c.value;
+      std::vector<bool> mask(dim + 1, false);
+      mask[comp] = true;
+      VectorTools::interpolate_boundary_values(*mapping, dof_handler, id,
+                                               Functions::ConstantFunction<dim>(values),
+                                               constraints, ComponentMask(mask));
+    }
+  }
+  for (const auto& c : prm.boundary.hydraulic) {
+    if (c.type == HydraulicType::pressure) {
+      std::vector<double> values(dim + 1, 0.0);
+      values[dim] = c.value;
+      VectorTools::interpolate_boundary_values(
+          *mapping, dof_handler, static_cast<types::boundary_id>(c.boundary),
+          Functions::ConstantFunction<dim>(values), constraints, p_mask);
+    }
+  }
+  // Rigid platens last: every normal displacement on the platen follows one master dof.
+  for (const auto& c : prm.boundary.mechanical) {
+    if (c.type != MechanicalType::rigid_platen) {
+      continue;
+    }
+    const int axis = normal_axis(c.boundary, dim);
+    std::vector<bool> mask(dim + 1, false);
+    mask[axis] = true;
+    const IndexSet dofs = DoFTools::extract_boundary_dofs(
+        dof_handler, ComponentMask(mask), {static_cast<types::boundary_id>(c.boundary)});
+    types::global_dof_index master = numbers::invalid_dof_index;
+    for (const auto i : dofs) {
+      if (constraints.is_constrained(i)) {
+        continue;
+      }
+      if (master == numbers::invalid_dof_index) {
+        master = i;
+        continue;
+      }
+      constraints.add_line(i);
+      constraints.add_entry(i, master, 1.0);
+    }
+    if (master != numbers::invalid_dof_index) {
+      // Compression positive: the force pushes against the outward normal.
+      platen_forces.emplace_back(master, -c.value * normal_sign(c.boundary));
+    }
+  }
+  constraints.close();
+
+  DynamicSparsityPattern dsp(dof_handler.n_dofs());
+  DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
+  sparsity.copy_from(dsp);
+  matrix.reinit(sparsity);
+  factorized = false;
+}
+
+template <int dim>
+void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double c_flow) {
+  const std::array<double, 3> key{{c_storage, c_coupling, c_flow}};
+  const bool assemble_matrix = !factorized || key != matrix_key;
+  if (assemble_matrix) {
+    matrix = 0.0;
+  }
+  rhs = 0.0;
+  const QGauss<dim> quadrature(degree_u + 1);
+  const QGauss<dim - 1> face_quadrature(degree_u + 1);
+  FEValues<dim> fe_values(*mapping, *fe, quadrature,
+                          update_values | update_gradients | update_JxW_values);
+  FEFaceValues<dim> fe_face_values(
+      *mapping, *fe, face_quadrature,
+      update_values | update_normal_vectors | update_quadrature_points | update_JxW_values);
+  const unsigned int dofs_per_cell = fe->n_dofs_per_cell();
+  const unsigned int n_q = quadrature.size();
+  const unsigned int n_fq = face_quadrature.size();
+  FullMatrix<double> cell_matrix(dofs_per_cell, dofs_per_cell);
+  Vector<double> cell_rhs(dofs_per_cell);
+  std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
+  const FEValuesExtractors::Vector u_ex(0);
+  const FEValuesExtractors::Scalar p_ex(dim);
+
+  std::vector<SymmetricTensor<2, dim>> eps(dofs_per_cell);
+  std::vector<double> div(dofs_per_cell), phi_p(dofs_per_cell);
+  std::vector<Tensor<1, dim>> grad_p(dofs_per_cell);
+  std::vector<double> old_div(n_q), old_p(n_q);
+  PoroelasticCoefficients coef;
+  evaluate_linear_poroelastic(prm.material, n_q, coef);
+
+  SymmetricTensor<2, dim> sigma0;
+  const double s0[3] = {-prm.initial.sigma_H, -prm.initial.sigma_h, -prm.initial.sigma_v};
+  for (int d = 0; d < dim; ++d) {
+    sigma0[d][d] = s0[d];
+  }
+  const double p0 = prm.initial.pore_pressure;
+
+  for (const auto& cell : dof_handler.active_cell_iterators()) {
+    fe_values.reinit(cell);
+    cell_matrix = 0.0;
+    cell_rhs = 0.0;
+    fe_values[u_ex].get_function_divergences(old_solution, old_div);
+    fe_values[p_ex].get_function_values(old_solution, old_p);
+    for (unsigned int q = 0; q < n_q; ++q) {
+      for (unsigned int k = 0; k < dofs_per_cell; ++k) {
+        eps[k] = fe_values[u_ex].symmetric_gradient(k, q);
+        div[k] = fe_values[u_ex].divergence(k, q);
+        phi_p[k] = fe_values[p_ex].value(k, q);
+        grad_p[k] = fe_values[p_ex].gradient(k, q);
+      }
+      const double lambda = coef.lame_lambda[q];
+      const double two_g = 2.0 * coef.shear_modulus[q];
+      const double alpha = coef.biot_coefficient[q];
+      const double storage = c_storage * coef.inverse_biot_modulus[q];
+      const double coupling = c_coupling * alpha;
+      const double flow = c_flow * coef.mobility[q];
+      const double jxw = fe_values.JxW(q);
+      for (unsigned int i = 0; i < dofs_per_cell; ++i) {
+        // The cell matrix is needed even when the global matrix is kept: inhomogeneous
+        // constraints enter the right-hand side through it.
+        for (unsigned int j = 0; j < dofs_per_cell; ++j) {
+          cell_matrix(i, j) += (two_g * (eps[i] * eps[j]) + lambda * div[i] * div[j] -
+                                alpha * div[i] * phi_p[j] - coupling * phi_p[i] * div[j] -
+                                storage * phi_p[i] * phi_p[j] - flow * (grad_p[i] * grad_p[j])) *
+                               jxw;
+        }
+        cell_rhs(i) += (-(sigma0 * eps[i]) - alpha * p0 * div[i] -
+                        coupling * old_div[q] * phi_p[i] - storage * old_p[q] * phi_p[i]) *
+                       jxw;
+      }
+    }
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary()) {
+        continue;
+      }
+      const auto bid = static_cast<BoundaryId>(cell->face(f)->boundary_id());
+      for (const auto& c : prm.boundary.mechanical) {
+        if (c.boundary != bid ||
+            (c.type != MechanicalType::normal_stress && c.type != MechanicalType::in_situ &&
+             c.type != MechanicalType::traction)) {
+          continue;
+        }
+        fe_face_values.reinit(cell, f);
+        for (unsigned int q = 0; q < n_fq; ++q) {
+          const Tensor<1, dim> n = fe_face_values.normal_vector(q);
+          Tensor<1, dim> t;
+          if (c.type == MechanicalType::normal_stress) {
+            t = -c.value * n;
+          } else if (c.type == MechanicalType::in_situ) {
+            t = sigma0 * n;
+          } else if (c.traction_function) {
+            const auto v = c.traction_function(to_array(fe_face_values.quadrature_point(q)));
+            for (int d = 0; d < dim; ++d) {
+              t[d] = v[d];
+            }
+          } else {
+            for (int d = 0; d < dim; ++d) {
+              t[d] = c.vector[d];
+            }
+          }
+          for (unsigned int i = 0; i < dofs_per_cell; ++i) {
+            cell_rhs(i) += (t * fe_face_values[u_ex].value(i, q)) * fe_face_values.JxW(q);
+          }
+        }
+      }
+      for (const auto& c : prm.boundary.hydraulic) {
+        if (c.boundary != bid || c.type != HydraulicType::flux) {
+          continue;
+        }
+        fe_face_values.reinit(cell, f);
+        for (unsigned int q = 0; q < n_fq; ++q) {
+          for (unsigned int i = 0; i < dofs_per_cell; ++i) {
+            cell_rhs(i) +=
+                c_flow * c.value * fe_face_values[p_ex].value(i, q) * fe_face_values.JxW(q);
+          }
+        }
+      }
+    }
+    cell->get_dof_indices(dof_indices);
+    if (assemble_matrix) {
+      constraints.distribute_local_to_global(cell_matrix, cell_rhs, dof_indices, matrix, rhs);
+    } else {
+      constraints.distribute_local_to_global(cell_rhs, dof_indices, rhs, cell_matrix);
+    }
+  }
+  for (const auto& [dof, force] : platen_forces) {
+    rhs[dof] += force;
+  }
+  if (assemble_matrix) {
+    matrix_key = key;
+    factorized = false;
+  }
+}
+
+template <int dim>
+void BiotSolver<dim>::Impl::solve_linear() {
+  if (!factorized) {
+    direct.initialize(matrix);
+    factorized = true;
+  }
+  direct.vmult(solution, rhs);
+  constraints.distribute(solution);
+}
+
+template <int dim>
+void BiotSolver<dim>::Impl::step(double c_storage, double c_coupling, double c_flow) {
+  old_solution = solution;
+  assemble(c_storage, c_coupling, c_flow);
+  solve_linear();
+}
+
+// ---- Public interface -----------------------------------------------------------------------
+
+template <int dim>
+BiotSolver<dim>::BiotSolver(BiotParameters parameters)
+    : impl_(std::make_unique<Impl>(std::move(parameters))) {
+  impl_->prm.check(dim);
+  impl_->setup();
+}
+
+template <int dim>
+BiotSolver<dim>::~BiotSolver() = default;
+
+template <int dim>
+void BiotSolver<dim>::set_boundary_conditions(const BoundaryConditions& conditions) {
+  conditions.check(impl_->prm.mesh, dim);
+  impl_->prm.boundary = conditions;
+  impl_->setup_constraints();
+}
+
+template <int dim>
+const BiotParameters& BiotSolver<dim>::parameters() const {
+  return impl_->prm;
+}
+
+template <int dim>
+void BiotSolver<dim>::solve_steady() {
+  bool has_pressure = false;
+  for (const auto& c : impl_->prm.boundary.hydraulic) {
+    has_pressure = has_pressure || c.type == HydraulicType::pressure;
+  }
+  if (!has_pressure) {
+    throw std::invalid_argument(not_allowed("FEM boundary conditions/Hydraulic", "",
+                                            "a steady solve needs a pressure condition on at "
+                                            "least one boundary"));
+  }
+  impl_->step(0.0, 0.0, 1.0);
+}
+
+template <int dim>
+void BiotSolver<dim>::solve_undrained() {
+  impl_->step(1.0, 1.0, 0.0);
+}
+
+template <int dim>
+void BiotSolver<dim>::advance(double dt) {
+  if (!(dt > 0.0)) {
+    throw std::invalid_argument(
+        not_allowed("FEM solver/Time step", std::to_string(dt), "the time step must be positive"));
+  }
+  impl_->step(1.0, 1.0, dt);
+  impl_->time += dt;
+}
+
+template <int dim>
+void BiotSolver<dim>::run() {
+  const auto& s = impl_->prm.solver;
+  if (s.mode == Mode::steady) {
+    solve_steady();
+    return;
+  }
+  if (s.undrained_initial_step) {
+    solve_undrained();
+  }
+  for (unsigned int n = 0; n < s.n_time_steps; ++n) {
+    advance(s.time_step);
+  }
+}
+
+template <int dim>
+double BiotSolver<dim>::time() const {
+  return impl_->time;
+}
+template <int dim>
+std::size_t BiotSolver<dim>::n_dofs() const {
+  return impl_->dof_handler.n_dofs();
+}
+template <int dim>
+std::size_t BiotSolver<dim>::n_displacement_dofs() const {
+  return impl_->n_u;
+}
+template <int dim>
+std::size_t BiotSolver<dim>::n_cells() const {
+  return impl_->tria.n_active_cells();
+}
+
+template <int dim>
+std::vector<FieldSample> BiotSolver<dim>::evaluate(
+    const std::vector<std::array<double, 3>>& points) const {
+  auto& im = *impl_;
+  if (!im.cache) {
+    im.cache = std::make_unique<GridTools::Cache<dim>>(im.tria, *im.mapping);
+  }
+  std::vector<FieldSample> out(points.size());
+  typename Triangulation<dim>::active_cell_iterator hint;
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    Point<dim> x;
+    for (int d = 0; d < dim; ++d) {
+      x[d] = points[k][d];
+    }
+    const auto found = GridTools::find_active_cell_around_point(*im.cache, x, hint);
+    if (found.first == im.tria.end() || found.first.state() != IteratorState::valid) {
+      throw std::out_of_range("FEM evaluate: point outside the mesh");
+    }
+    hint = found.first;
+    const typename DoFHandler<dim>::active_cell_iterator cell(
+        &im.tria, found.first->level(), found.first->index(), &im.dof_handler);
+    const Quadrature<dim> unit(found.second);
+    FEValues<dim> fe_values(*im.mapping, *im.fe, unit, update_values | update_gradients);
+    fe_values.reinit(cell);
+    std::vector<Vector<double>> values(1, Vector<double>(dim + 1));
+    std::vector<std::vector<Tensor<1, dim>>> grads(1, std::vector<Tensor<1, dim>>(dim + 1));
+    fe_values.get_function_values(im.solution, values);
+    fe_values.get_function_gradients(im.solution, grads);
+    Tensor<2, dim> grad_u;
+    for (int d = 0; d < dim; ++d) {
+      out[k].displacement[d] = values[0][d];
+      grad_u[d] = grads[0][d];
+      out[k].pressure_gradient[d] = grads[0][dim][d];
+    }
+    out[k].pressure = values[0][dim];
+    to_voigt(total_stress<dim>(grad_u, out[k].pressure, im.prm.material, im.prm.initial),
+             out[k].pressure, im.prm.material.biot_coefficient, out[k].total_stress,
+             out[k].effective_stress);
+  }
+  return out;
+}
+
+template <int dim>
+void BiotSolver<dim>::pressure_nodes(std::vector<std::array<double, 3>>& points,
+                                     std::vector<double>& pressures) const {
+  const auto& im = *impl_;
+  std::map<types::global_dof_index, Point<dim>> support;
+  DoFTools::map_dofs_to_support_points(*im.mapping, im.dof_handler, support);
+  points.clear();
+  pressures.clear();
+  for (const auto& [dof, x] : support) {
+    if (dof >= im.n_u) {
+      points.push_back(to_array(x));
+      pressures.push_back(im.solution[dof]);
+    }
+  }
+}
+
+template <int dim>
+double BiotSolver<dim>::boundary_flux(BoundaryId boundary) const {
+  const auto& im = *impl_;
+  const QGauss<dim - 1> face_quadrature(im.degree_u + 1);
+  FEFaceValues<dim> fv(*im.mapping, *im.fe, face_quadrature,
+                       update_gradients | update_normal_vectors | update_JxW_values);
+  const FEValuesExtractors::Scalar p_ex(dim);
+  std::vector<Tensor<1, dim>> grad(face_quadrature.size());
+  const double mobility = im.prm.material.mobility();
+  double flux = 0.0;
+  for (const auto& cell : im.dof_handler.active_cell_iterators()) {
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary() ||
+          cell->face(f)->boundary_id() != static_cast<types::boundary_id>(boundary)) {
+        continue;
+      }
+      fv.reinit(cell, f);
+      fv[p_ex].get_function_gradients(im.solution, grad);
+      for (unsigned int q = 0; q < face_quadrature.size(); ++q) {
+        flux += -mobility * (grad[q] * fv.normal_vector(q)) * fv.JxW(q);
+      }
+    }
+  }
+  return flux;
+}
+
+template <int dim>
+std::array<double, 3> BiotSolver<dim>::boundary_force(BoundaryId boundary) const {
+  const auto& im = *impl_;
+  const QGauss<dim - 1> face_quadrature(im.degree_u + 1);
+  FEFaceValues<dim> fv(
+      *im.mapping, *im.fe, face_quadrature,
+      update_values | update_gradients | update_normal_vectors | update_JxW_values);
+  std::vector<Vector<double>> values(face_quadrature.size(), Vector<double>(dim + 1));
+  std::vector<std::vector<Tensor<1, dim>>> grads(face_quadrature.size(),
+                                                 std::vector<Tensor<1, dim>>(dim + 1));
+  std::array<double, 3> force{{0.0, 0.0, 0.0}};
+  for (const auto& cell : im.dof_handler.active_cell_iterators()) {
+    for (const auto f : cell->face_indices()) {
+      if (!cell->face(f)->at_boundary() ||
+          cell->face(f)->boundary_id() != static_cast<types::boundary_id>(boundary)) {
+        continue;
+      }
+      fv.reinit(cell, f);
+      fv.get_function_values(im.solution, values);
+      fv.get_function_gradients(im.solution, grads);
+      for (unsigned int q = 0; q < face_quadrature.size(); ++q) {
+        Tensor<2, dim> grad_u;
+        for (int d = 0; d < dim; ++d) {
+          grad_u[d] = grads[q][d];
+        }
+        const auto st = total_stress<dim>(grad_u, values[q][dim], im.prm.material, im.prm.initial);
+        const auto n = fv.normal_vector(q);
+        for (int i = 0; i < dim; ++i) {
+          for (int j = 0; j < dim; ++j) {
+            force[i] += st.s[i][j] * n[j] * fv.JxW(q);
+          }
+        }
+      }
+    }
+  }
+  return force;
+}
+
+template <int dim>
+ErrorNorms BiotSolver<dim>::errors(const ExactSolution& exact) const {
+  const auto& im = *impl_;
+  const QGauss<dim> quadrature(im.degree_u + 2);
+  FEValues<dim> fv(*im.mapping, *im.fe, quadrature,
+                   update_values | update_quadrature_points | update_JxW_values);
+  std::vector<Vector<double>> values(quadrature.size(), Vector<double>(dim + 1));
+  ErrorNorms e;
+  for (const auto& cell : im.dof_handler.active_cell_iterators()) {
+    fv.reinit(cell);
+    fv.get_function_values(im.solution, values);
+    for (unsigned int q = 0; q < quadrature.size(); ++q) {
+      const auto x = to_array(fv.quadrature_point(q));
+      const double w = fv.JxW(q);
+      if (exact.displacement) {
+        const auto u = exact.displacement(x);
+        for (int d = 0; d < dim; ++d) {
+          e.displacement_l2 += (values[q][d] - u[d]) * (values[q][d] - u[d]) * w;
+          e.displacement_l2_exact += u[d] * u[d] * w;
+        }
+      }
+      if (exact.pressure) {
+        const double p = exact.pressure(x);
+        e.pressure_l2 += (values[q][dim] - p) * (values[q][dim] - p) * w;
+        e.pressure_l2_exact += p * p * w;
+      }
+    }
+  }
+  e.displacement_l2 = std::sqrt(e.displacement_l2);
+  e.displacement_l2_exact = std::sqrt(e.displacement_l2_exact);
+  e.pressure_l2 = std::sqrt(e.pressure_l2);
+  e.pressure_l2_exact = std::sqrt(e.pressure_l2_exact);
+  return e;
+}
+
+template <int dim>
+std::string BiotSolver<dim>::vtu() const {
+  const auto& im = *impl_;
+  DataOut<dim> data_out;
+  data_out.attach_dof_handler(im.dof_handler);
+  std::vector<std::string> names(dim, "displacement");
+  names.push_back("pressure");
+  std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
+      dim, DataComponentInterpretation::component_is_part_of_vector);
+  kinds.push_back(DataComponentInterpretation::component_is_scalar);
+  data_out.add_data_vector(im.solution, names, DataOut<dim>::type_dof_data, kinds);
+  StressPostprocessor<dim> stress(im.prm.material, im.prm.initial);
+  data_out.add_data_vector(im.solution, stress);
+  data_out.build_patches(*im.mapping, im.degree_u, DataOut<dim>::curved_inner_cells);
+  std::ostringstream out;
+  data_out.write_vtu(out);
+  return out.str();
+}
+
+template <int dim>
+BiotState BiotSolver<dim>::save_state() const {
+  BiotState s;
+  s.solution.assign(impl_->solution.begin(), impl_->solution.end());
+  s.old_solution.assign(impl_->old_solution.begin(), impl_->old_solution.end());
+  s.time = impl_->time;
+  return s;
+}
+
+template <int dim>
+void BiotSolver<dim>::restore_state(const BiotState& state) {
+  if (state.solution.size() != impl_->solution.size()) {
+    throw std::invalid_argument("BiotSolver::restore_state: state has the wrong size");
+  }
+  std::copy(state.solution.begin(), state.solution.end(), impl_->solution.begin());
+  std::copy(state.old_solution.begin(), state.old_solution.end(), impl_->old_solution.begin());
+  impl_->time = state.time;
+}
+
+template class BiotSolver<2>;
+template class BiotSolver<3>;
+
+}  // namespace sandbridge::fem

@@ -1,0 +1,103 @@
+#pragma once
+// Quasi-static Biot poroelasticity in u-p form, implicit Euler in time:
+//   div(sigma' - alpha (p - p0) I) + div(sigma_0) = 0,
+//   (1/M) dp/dt + alpha d(eps_v)/dt - div((k/mu) grad p) = 0,
+// on an annulus around a well or a column, 2D plane strain (dim = 2) or 3D. The reference state
+// is the in-situ stress sigma_0 and pore pressure p0; displacements are measured from it.
+// Taylor-Hood Q2/Q1 by default, Q1/Q1 selectable; serial triangulation and a sparse direct solver.
+// This header keeps deal.II out (pimpl), so that bridge/ and apps/ stay light to compile.
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fem/parameters.h"
+
+namespace sandbridge::fem {
+
+/// Fields at one point. Stresses are compression positive, components xx, yy, zz, xy, xz, yz (zz
+/// in 2D is the plane-strain out-of-plane stress). Effective stress is sigma - alpha p I.
+struct FieldSample {
+  std::array<double, 3> displacement{{0.0, 0.0, 0.0}};                     ///< m
+  double pressure = 0.0;                                                   ///< Pa
+  std::array<double, 3> pressure_gradient{{0.0, 0.0, 0.0}};                ///< Pa/m
+  std::array<double, 6> total_stress{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};      ///< Pa
+  std::array<double, 6> effective_stress{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};  ///< Pa
+};
+
+/// Exact fields for error norms: displacement (m) and pressure (Pa) at a point.
+struct ExactSolution {
+  VectorFunction displacement;
+  std::function<double(const std::array<double, 3>&)> pressure;
+};
+
+struct ErrorNorms {
+  double displacement_l2 = 0.0;        ///< ||u_h - u||_L2
+  double displacement_l2_exact = 0.0;  ///< ||u||_L2, for relative errors
+  double pressure_l2 = 0.0;
+  double pressure_l2_exact = 0.0;
+};
+
+/// Solution vector and time, for iterations within a time step.
+struct BiotState {
+  std::vector<double> solution;
+  std::vector<double> old_solution;
+  double time = 0.0;
+};
+
+template <int dim>
+class BiotSolver {
+ public:
+  /// Checks the parameters (std::invalid_argument before any assembly) and builds the mesh and
+  /// the degrees of freedom.
+  explicit BiotSolver(BiotParameters parameters);
+  ~BiotSolver();
+  BiotSolver(const BiotSolver&) = delete;
+  BiotSolver& operator=(const BiotSolver&) = delete;
+
+  /// Replaces the boundary conditions (for loading schedules); checked against the mesh.
+  void set_boundary_conditions(const BoundaryConditions& conditions);
+  const BiotParameters& parameters() const;
+
+  /// Drained steady state: Darcy flow without storage, equilibrium with the steady pressure.
+  void solve_steady();
+  /// Instantaneous (undrained) response to the current loading, starting from the last state.
+  void solve_undrained();
+  /// One implicit Euler step of length dt (s).
+  void advance(double dt);
+  /// Runs parameters().solver: steady, or undrained step then n_time_steps of time_step.
+  void run();
+
+  double time() const;
+  std::size_t n_dofs() const;
+  std::size_t n_displacement_dofs() const;
+  std::size_t n_cells() const;
+
+  /// Fields at many points (m); a point outside the mesh throws std::out_of_range.
+  std::vector<FieldSample> evaluate(const std::vector<std::array<double, 3>>& points) const;
+  /// Pressure at every pressure node, with node coordinates, sorted as stored.
+  void pressure_nodes(std::vector<std::array<double, 3>>& points,
+                      std::vector<double>& pressures) const;
+  /// Integral of the outward Darcy flux -(k/mu) grad p . n over a named boundary. Units: m^2/s
+  /// per unit thickness in 2D, m^3/s in 3D.
+  double boundary_flux(BoundaryId boundary) const;
+  /// Integral of the total traction over a named boundary (N/m in 2D, N in 3D), tension positive.
+  std::array<double, 3> boundary_force(BoundaryId boundary) const;
+  ErrorNorms errors(const ExactSolution& exact) const;
+
+  /// VTU of displacement, pressure, total and effective stress (compression positive).
+  std::string vtu() const;
+
+  BiotState save_state() const;
+  void restore_state(const BiotState& state);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+extern template class BiotSolver<2>;
+extern template class BiotSolver<3>;
+
+}  // namespace sandbridge::fem
