@@ -8,6 +8,8 @@ add_library(sandbridge_dem
   contact/parallel_bond.cc
   neighbor/neighbor_list.cc
   wall/walls.cc
+  bench/packing.cc
+  bench/bench.cc
 )
 target_include_directories(sandbridge_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_dem

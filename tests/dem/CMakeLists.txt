@@ -4,3 +4,8 @@ foreach(name kernels impact bond threads)
   target_link_libraries(test_dem_${name} PRIVATE sandbridge_dem GTest::gtest_main sandbridge_warnings)
   gtest_discover_tests(test_dem_${name} PROPERTIES LABELS dem)
 endforeach()
+
+# Stand-alone benchmark driver (not a test, not built by default).
+add_executable(dem_bench_standalone EXCLUDE_FROM_ALL bench_main.cc
+  ${PROJECT_SOURCE_DIR}/apps/bench/bench_dem.cc)
+target_link_libraries(dem_bench_standalone PRIVATE sandbridge_dem sandbridge_warnings)
