@@ -15,3 +15,10 @@ target_include_directories(sandbridge_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_dem
   PUBLIC Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE sandbridge_warnings)
+# sqrt without errno lets the contact kernels use the hardware instruction inline.
+target_compile_options(sandbridge_dem PRIVATE -fno-math-errno)
+# The contact loop gains about 20 % from FMA and wider vectors; turn off for portable binaries.
+option(SANDBRIDGE_DEM_NATIVE "Compile dem/ for the build machine's CPU (-march=native)" ON)
+if(SANDBRIDGE_DEM_NATIVE)
+  target_compile_options(sandbridge_dem PRIVATE -march=native)
+endif()

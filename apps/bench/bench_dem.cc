@@ -99,6 +99,7 @@ int run_bench_dem(int argc, char** argv) {
     json += "  \"n_bonds\": " + std::to_string(r.n_bonds) + ",\n";
     json += "  \"time_step_s\": " + json_number(r.time_step) + ",\n";
     json += "  \"step_seconds\": " + json_number(r.step_seconds) + ",\n";
+    json += "  \"step_cpu_seconds\": " + json_number(r.step_cpu_seconds) + ",\n";
     json += "  \"setup_seconds\": " + json_number(r.setup_seconds) + ",\n";
     json += "  \"neighbour_rebuilds\": " + std::to_string(r.n_rebuilds) + "\n";
     json += "}\n";
@@ -113,8 +114,10 @@ int run_bench_dem(int argc, char** argv) {
     std::printf("%-28s %14.1f\n", "bytes per particle", r.bytes_per_particle);
     std::printf("%-28s %14.3f\n", "contacts per particle", r.contacts_per_particle);
     std::printf("%-28s %14.3f\n", "stepping time [s]", r.step_seconds);
+    std::printf("%-28s %14.3f\n", "stepping CPU time [s]", r.step_cpu_seconds);
     std::printf("%-28s %14.3f\n", "setup time [s]", r.setup_seconds);
     std::printf("%-28s %14zu\n", "neighbour rebuilds", r.n_rebuilds);
+    std::printf("%-28s %14.3f\n", "list pairs per particle", r.pairs_per_particle);
     return 0;
   } catch (const dem::InputError& e) {
     std::cerr << "bench dem: " << e.what() << "\n";

@@ -21,17 +21,20 @@ struct BenchRequest {
 
 struct BenchResult {
   double particle_steps_per_second = 0.0;
-  double bytes_per_particle = 0.0;  ///< (peak RSS after setup and stepping - RSS before) / N
+  double bytes_per_particle = 0.0;     ///< (peak RSS after setup and stepping - RSS before) / N
   double contacts_per_particle = 0.0;  ///< coordination number, 2 contacts / N
   int threads = 1;
   std::size_t n_particles = 0;
   long n_steps = 0;
   bool bonded = false;
   std::size_t n_bonds = 0;
-  double time_step = 0.0;       ///< s
-  double step_seconds = 0.0;    ///< wall time of the stepping
-  double setup_seconds = 0.0;   ///< packing generation and setup
-  std::size_t n_rebuilds = 0;   ///< neighbour list builds during stepping
+  double time_step = 0.0;         ///< s
+  double step_seconds = 0.0;      ///< wall time of the stepping
+  double step_cpu_seconds = 0.0;  ///< CPU time of the stepping, all threads (shared machines)
+  double setup_seconds = 0.0;     ///< packing generation and setup
+  std::size_t n_rebuilds = 0;
+  double pairs_per_particle = 0.0;  ///< neighbour-list pairs (half list) per particle  ///<
+                                    ///< neighbour list builds during stepping
 };
 
 /// Runs the benchmark. Throws InputError for impossible requests.

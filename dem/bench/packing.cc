@@ -45,9 +45,9 @@ std::vector<Vec3> random_sequential_addition(std::size_t n, double r, double box
     for (int dz = -1; dz <= 1 && free; ++dz)
       for (int dy = -1; dy <= 1 && free; ++dy)
         for (int dx = -1; dx <= 1 && free; ++dx) {
-          const auto& c = cells[(static_cast<std::size_t>(wrap(cz + dz)) * nc + wrap(cy + dy)) *
-                                    nc +
-                                wrap(cx + dx)];
+          const auto& c =
+              cells[(static_cast<std::size_t>(wrap(cz + dz)) * nc + wrap(cy + dy)) * nc +
+                    wrap(cx + dx)];
           for (std::uint32_t q : c) {
             Vec3 d = out[q] - p;
             d.x -= box * std::nearbyint(d.x / box);
@@ -59,7 +59,8 @@ std::vector<Vec3> random_sequential_addition(std::size_t n, double r, double box
             }
           }
         }
-    if (!free) continue;
+    if (!free)
+      continue;
     cells[(static_cast<std::size_t>(cz) * nc + cy) * nc + cx].push_back(
         static_cast<std::uint32_t>(out.size()));
     out.push_back(p);
@@ -94,17 +95,20 @@ Packing make_periodic_packing(const PackingRequest& q) {
   sim.integration().local_damping = 0.7;
   sim.neighbors().set_skin_fraction(0.1);
   sim.particles().reserve(q.n_particles);
-  for (const Vec3& p : start) sim.add_particle(p, r, q.density);
+  for (const Vec3& p : start)
+    sim.add_particle(p, r, q.density);
   ParticleSystem& ps = sim.particles();
   const double m = ps.mass[0];
   sim.integration().time_step = 0.2 * std::sqrt(m / q.contact_stiffness);
-  for (std::size_t i = 0; i < ps.size(); ++i) ps.radius[i] = r0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    ps.radius[i] = r0;
   sim.setup();
   const int stages = 40;
   const int steps_per_stage = 60;
   for (int s = 1; s <= stages; ++s) {
     const double rs = r0 + (r - r0) * s / stages;
-    for (std::size_t i = 0; i < ps.size(); ++i) ps.radius[i] = rs;
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      ps.radius[i] = rs;
     // Growth uses up the Verlet skin: rebuild at every stage.
     sim.neighbors().build(ps, sim.domain());
     sim.step(steps_per_stage);
@@ -151,7 +155,8 @@ void write_lammps_data(const Packing& p, double density, const std::string& path
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
+    if (!f)
+      throw std::runtime_error("cannot write " + tmp);
     f.precision(17);
     f << "sandbridge periodic packing, radius " << p.radius << " m\n\n"
       << p.size() << " atoms\n1 atom types\n\n"
@@ -164,7 +169,8 @@ void write_lammps_data(const Packing& p, double density, const std::string& path
     for (std::size_t i = 0; i < p.size(); ++i)
       f << i + 1 << " " << p.velocity[i].x << " " << p.velocity[i].y << " " << p.velocity[i].z
         << " 0 0 0\n";
-    if (!f) throw std::runtime_error("error writing " + tmp);
+    if (!f)
+      throw std::runtime_error("error writing " + tmp);
   }
   if (std::rename(tmp.c_str(), path.c_str()) != 0)
     throw std::runtime_error("cannot move " + tmp + " to " + path);
@@ -172,7 +178,8 @@ void write_lammps_data(const Packing& p, double density, const std::string& path
 
 Packing read_lammps_data(const std::string& path) {
   std::ifstream f(path);
-  if (!f) throw InputError("packing file", path, "a readable LAMMPS data file");
+  if (!f)
+    throw InputError("packing file", path, "a readable LAMMPS data file");
   Packing p;
   std::string line;
   std::size_t n = 0;
@@ -193,7 +200,8 @@ Packing read_lammps_data(const std::string& path) {
         double d, rho;
         Vec3 x;
         f >> id >> type >> d >> rho >> x.x >> x.y >> x.z;
-        if (!f || id < 1 || id > n) throw InputError("packing file", path, "a valid Atoms section");
+        if (!f || id < 1 || id > n)
+          throw InputError("packing file", path, "a valid Atoms section");
         p.position[id - 1] = x;
         p.radius = 0.5 * d;
       }
@@ -210,8 +218,10 @@ Packing read_lammps_data(const std::string& path) {
       }
     }
   }
-  if (p.position.empty()) throw InputError("packing file", path, "a file with atoms");
-  if (p.velocity.empty()) p.velocity.assign(n, Vec3{});
+  if (p.position.empty())
+    throw InputError("packing file", path, "a file with atoms");
+  if (p.velocity.empty())
+    p.velocity.assign(n, Vec3{});
   return p;
 }
 

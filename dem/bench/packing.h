@@ -21,9 +21,9 @@ struct Packing {
 
 struct PackingRequest {
   std::size_t n_particles = 1000;
-  double radius = 0.5e-3;        ///< m
-  double density = 2650.0;       ///< kg/m^3
-  double solid_fraction = 0.64;  ///< nominal, counting overlaps
+  double radius = 0.5e-3;            ///< m
+  double density = 2650.0;           ///< kg/m^3
+  double solid_fraction = 0.64;      ///< nominal, counting overlaps
   double contact_stiffness = 1.4e7;  ///< N/m, particle-particle normal stiffness
   std::uint64_t seed = 1;
   int threads = 1;

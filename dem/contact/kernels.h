@@ -135,6 +135,24 @@ inline ContactCoefficients linear_coefficients(double kn, double ks_over_kn, dou
   return c;
 }
 
+/// Linear law coefficients of a particle pair from the per-particle stiffnesses and masses, with
+/// one division and one square root: kn = k_i k_j / (k_i + k_j) (Eq. 4.9),
+/// m* = m_i m_j / (m_i + m_j), dashpots 2 zeta sqrt(m* k). sqrt_ratio = sqrt(ks/kn).
+inline ContactCoefficients linear_pair_coefficients(double ki, double kj, double mi, double mj,
+                                                    double ks_over_kn, double sqrt_ratio,
+                                                    double zeta, double friction) {
+  const double ksum = ki + kj, msum = mi + mj;
+  const double inv = 1.0 / (ksum * msum);
+  ContactCoefficients c;
+  c.kn = ki * kj * msum * inv;
+  c.ks = ks_over_kn * c.kn;
+  const double m_eff = mi * mj * ksum * inv;
+  c.cn = 2.0 * zeta * std::sqrt(m_eff * c.kn);
+  c.cs = c.cn * sqrt_ratio;
+  c.friction = friction;
+  return c;
+}
+
 /// Hertz-Mindlin (no slip) coefficients at overlap d: normal tangent stiffness
 /// 2 E* sqrt(R* d), tangential stiffness 8 G* sqrt(R* d); dashpots after Tsuji with the
 /// restitution factor beta = ln e / sqrt(ln^2 e + pi^2). `kn` holds the secant stiffness

@@ -244,6 +244,7 @@ void Simulation::compute_pair_forces() {
   const double zeta = zeta_;
   const double mu = contact_.friction;
   const double ratio = contact_.shear_normal_ratio;
+  const double sqrt_ratio = std::sqrt(ratio);
   const double e_star =
       L == ContactLaw::hertz_mindlin
           ? hertz_effective_modulus(contact_.young_modulus, contact_.poisson_ratio,
@@ -281,7 +282,7 @@ void Simulation::compute_pair_forces() {
     ThreadSums local;
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
-      const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i];
+      const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i], ki = kp[i], mi = mass[i];
       const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
       Vec3 fi{0, 0, 0}, ti{0, 0, 0};
       for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
@@ -291,7 +292,8 @@ void Simulation::compute_pair_forces() {
         const double rsum = ri + rad[j];
         const double d2 = norm2(d);
         if (d2 >= rsum * rsum) {
-          shear[k] = Vec3{};
+          if (shear[k].x != 0.0 || shear[k].y != 0.0 || shear[k].z != 0.0)
+            shear[k] = Vec3{};
           continue;
         }
         const double dist = std::sqrt(d2);
@@ -301,17 +303,18 @@ void Simulation::compute_pair_forces() {
         const Vec3 vj{vx[j], vy[j], vz[j]}, wj{wx[j], wy[j], wz[j]};
         // Velocity of i's contact point relative to j's.
         const Vec3 v_rel = vi - vj + cross(ai * wi + aj * wj, nrm);
-        const double m_eff = effective_mass(mass[i], mass[j]);
         ContactEnergy e;
         Vec3 f;
         if constexpr (L == ContactLaw::linear) {
-          const double kn = series_stiffness(kp[i], kp[j]);  // Eq. 4.9
-          const ContactCoefficients c = linear_coefficients(kn, ratio, zeta, m_eff, mu);
-          f = spring_dashpot_force<kEnergy>(c, linear_normal_force(kn, overlap), nrm, v_rel, dt,
+          // Series stiffness (Eq. 4.9) and dashpots for the restitution.
+          const ContactCoefficients c =
+              linear_pair_coefficients(ki, kp[j], mi, mass[j], ratio, sqrt_ratio, zeta, mu);
+          f = spring_dashpot_force<kEnergy>(c, linear_normal_force(c.kn, overlap), nrm, v_rel, dt,
                                             shear[k], &e);
           if constexpr (kEnergy)
-            e.strain += 0.5 * kn * overlap * overlap;
+            e.strain += 0.5 * c.kn * overlap * overlap;
         } else {
+          const double m_eff = effective_mass(mi, mass[j]);
           const double r_star = ri * rad[j] / rsum;
           const ContactCoefficients c =
               hertz_mindlin_coefficients(e_star, g_star, r_star, overlap, zeta, m_eff, mu);
@@ -532,6 +535,85 @@ void Simulation::integrate_impl() {
   const Vec3 g = integration_.gravity;
   const bool ext = p.has_external_force();
   const std::size_t nb = buffers_.size();
+  if constexpr (!kEnergy) {
+    // Fast path: the same update as below without the energy terms, written per component so
+    // that the compiler keeps everything in registers.
+    double* __restrict px = p.x.data();
+    double* __restrict py = p.y.data();
+    double* __restrict pz = p.z.data();
+    double* __restrict vx = p.vx.data();
+    double* __restrict vy = p.vy.data();
+    double* __restrict vz = p.vz.data();
+    double* __restrict wx = p.wx.data();
+    double* __restrict wy = p.wy.data();
+    double* __restrict wz = p.wz.data();
+    double* __restrict fx = p.fx.data();
+    double* __restrict fy = p.fy.data();
+    double* __restrict fz = p.fz.data();
+    double* __restrict tx = p.tx.data();
+    double* __restrict ty = p.ty.data();
+    double* __restrict tz = p.tz.data();
+    const double* __restrict mass = p.mass.data();
+    const double* __restrict im = p.inv_mass.data();
+    const double* __restrict ii = p.inv_inertia.data();
+    const std::uint8_t* __restrict flags = p.flags.data();
+    auto damped = [alpha, dt](double v, double f, double inv_m) {
+      // Local damping (PFC): F_d = F - alpha |F| sign(v); then Eq. 3.4-3.5.
+      const double sg = static_cast<double>((v > 0.0) - (v < 0.0));
+      return v + (f - alpha * std::abs(f) * sg) * inv_m * dt;
+    };
+#pragma omp parallel for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      double f0 = fx[i], f1 = fy[i], f2 = fz[i], m0 = tx[i], m1 = ty[i], m2 = tz[i];
+      for (std::size_t b = 0; b < nb; ++b) {
+        double* buf = buffers_[b].data();
+        f0 += buf[i];
+        f1 += buf[n + i];
+        f2 += buf[2 * n + i];
+        m0 += buf[3 * n + i];
+        m1 += buf[4 * n + i];
+        m2 += buf[5 * n + i];
+        buf[i] = buf[n + i] = buf[2 * n + i] = 0.0;
+        buf[3 * n + i] = buf[4 * n + i] = buf[5 * n + i] = 0.0;
+      }
+      const std::uint8_t fl = flags[i];
+      if (fl & flag_removed)
+        continue;
+      if (fl & flag_fixed) {
+        px[i] += vx[i] * dt;
+        py[i] += vy[i] * dt;
+        pz[i] += vz[i] * dt;
+        fx[i] = f0;
+        fy[i] = f1;
+        fz[i] = f2;
+        continue;
+      }
+      f0 += mass[i] * g.x;  // Eq. 3.6: contact + external (fluid) + gravity
+      f1 += mass[i] * g.y;
+      f2 += mass[i] * g.z;
+      if (ext) {
+        f0 += p.efx[i];
+        f1 += p.efy[i];
+        f2 += p.efz[i];
+      }
+      vx[i] = damped(vx[i], f0, im[i]);
+      vy[i] = damped(vy[i], f1, im[i]);
+      vz[i] = damped(vz[i], f2, im[i]);
+      wx[i] = damped(wx[i], m0, ii[i]);
+      wy[i] = damped(wy[i], m1, ii[i]);
+      wz[i] = damped(wz[i], m2, ii[i]);
+      px[i] += vx[i] * dt;
+      py[i] += vy[i] * dt;
+      pz[i] += vz[i] * dt;
+      fx[i] = f0;
+      fy[i] = f1;
+      fz[i] = f2;
+      tx[i] = m0;
+      ty[i] = m1;
+      tz[i] = m2;
+    }
+    return;
+  }
 #pragma omp parallel
   {
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());

@@ -49,7 +49,8 @@ double NeighborList::max_displacement_squared(const ParticleSystem& p) const {
   double m = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : m)
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = p.x[i] - x0_[i], dy = p.y[i] - y0_[i], dz = p.z[i] - z0_[i];
+    const double dx = p.x[i] - origin_.x - x0_[i], dy = p.y[i] - origin_.y - y0_[i],
+                 dz = p.z[i] - origin_.z - z0_[i];
     m = std::max(m, dx * dx + dy * dy + dz * dz);
   }
   return m;
@@ -119,6 +120,7 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
     return std::min(std::max(k, 0), nc[a] - 1);
   };
   cell_of_.resize(n);
+  cell_members_.clear();
   cell_start_.assign(n_cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const std::uint32_t c = static_cast<std::uint32_t>(
@@ -201,7 +203,6 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
   const std::size_t n_new = new_start[n];
   std::vector<std::uint32_t> new_partner(n_new);
   std::vector<std::uint8_t> new_shift(n_new);
-  std::vector<Vec3> new_shear(n_new);
   const bool have_old = start_.size() == n + 1;
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
@@ -217,6 +218,14 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
       new_partner[m] = j;
       new_shift[m] = s;
     });
+  }
+  // The cell list is rebuilt from scratch next time: release it before the histories are
+  // copied, which is when the old and the new list coexist.
+  std::vector<std::uint32_t>().swap(cell_members_);
+  std::vector<std::uint32_t>().swap(cell_of_);
+  std::vector<Vec3> new_shear(n_new);
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
     // Carry histories over by merging the sorted old and new segments.
     std::uint32_t a = new_start[i];
     const std::uint32_t a_end = new_start[i + 1];
@@ -238,9 +247,15 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
   partner_.swap(new_partner);
   shift_.swap(new_shift);
   shear_.swap(new_shear);
-  x0_ = p.x;
-  y0_ = p.y;
-  z0_ = p.z;
+  origin_ = domain.lower();
+  x0_.resize(n);
+  y0_.resize(n);
+  z0_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    x0_[i] = static_cast<float>(p.x[i] - origin_.x);
+    y0_[i] = static_cast<float>(p.y[i] - origin_.y);
+    z0_[i] = static_cast<float>(p.z[i] - origin_.z);
+  }
 }
 
 }  // namespace sandbridge::dem

@@ -41,7 +41,7 @@ class NeighborList {
   /// Index of the pair (i, j) in the list, or -1.
   long find(std::uint32_t i, std::uint32_t j) const;
   /// Reference positions of the last build (for the displacement criterion).
-  const std::vector<double>& reference_x() const { return x0_; }
+  const std::vector<float>& reference_x() const { return x0_; }
 
  private:
   double skin_fraction_ = 0.1;
@@ -50,7 +50,10 @@ class NeighborList {
   std::vector<std::uint32_t> start_, partner_;
   std::vector<std::uint8_t> shift_;
   std::vector<Vec3> shear_;
-  std::vector<double> x0_, y0_, z0_;
+  // Positions at the last build, relative to the box corner, in single precision: the criterion
+  // needs them to a small fraction of the skin only.
+  std::vector<float> x0_, y0_, z0_;
+  Vec3 origin_;
   // Cell list scratch, kept between builds to avoid reallocation.
   std::vector<std::uint32_t> cell_start_, cell_members_, cell_of_;
 };
