@@ -313,6 +313,7 @@ struct BiotSolver<dim>::Impl {
   /// Rigid platens: master dof and the normal force on it.
   std::vector<std::pair<types::global_dof_index, double>> platen_forces;
   double time = 0.0;
+  double last_dt = 0.0;  ///< 0 after a steady or undrained solve
   mutable std::unique_ptr<GridTools::Cache<dim>> cache;
 
   explicit Impl(BiotParameters p) : prm(std::move(p)) {}
@@ -617,11 +618,13 @@ void BiotSolver<dim>::solve_steady() {
                                             "least one boundary"));
   }
   impl_->step(0.0, 0.0, 1.0);
+  impl_->last_dt = 0.0;
 }
 
 template <int dim>
 void BiotSolver<dim>::solve_undrained() {
   impl_->step(1.0, 1.0, 0.0);
+  impl_->last_dt = 0.0;
 }
 
 template <int dim>
@@ -632,6 +635,7 @@ void BiotSolver<dim>::advance(double dt) {
   }
   impl_->step(1.0, 1.0, dt);
   impl_->time += dt;
+  impl_->last_dt = dt;
 }
 
 template <int dim>
@@ -726,27 +730,58 @@ void BiotSolver<dim>::pressure_nodes(std::vector<std::array<double, 3>>& points,
 
 template <int dim>
 double BiotSolver<dim>::boundary_flux(BoundaryId boundary) const {
+  // Consistent (residual) flux: with w = 1 at the pressure nodes of the boundary and 0 elsewhere,
+  // the mass balance gives  int_G q_out w = -int (storage rate) w - int (k/mu) grad p . grad w,
+  // which converges faster than the gradient of p evaluated on the boundary.
   const auto& im = *impl_;
-  const QGauss<dim - 1> face_quadrature(im.degree_u + 1);
-  FEFaceValues<dim> fv(*im.mapping, *im.fe, face_quadrature,
-                       update_gradients | update_normal_vectors | update_JxW_values);
+  const FEValuesExtractors::Vector u_ex(0);
   const FEValuesExtractors::Scalar p_ex(dim);
-  std::vector<Tensor<1, dim>> grad(face_quadrature.size());
-  const double mobility = im.prm.material.mobility();
+  const IndexSet dofs = DoFTools::extract_boundary_dofs(
+      im.dof_handler, im.fe->component_mask(p_ex), {static_cast<types::boundary_id>(boundary)});
+  Vector<double> weight(im.dof_handler.n_dofs());
+  for (const auto i : dofs) {
+    weight[i] = 1.0;
+  }
+  const QGauss<dim> quadrature(im.degree_u + 1);
+  FEValues<dim> fv(*im.mapping, *im.fe, quadrature,
+                   update_values | update_gradients | update_JxW_values);
+  const unsigned int n_q = quadrature.size();
+  std::vector<Tensor<1, dim>> grad_p(n_q), grad_w(n_q);
+  std::vector<double> w(n_q), p_new(n_q), p_old(n_q), div_new(n_q), div_old(n_q);
+  PoroelasticCoefficients coef;
+  evaluate_linear_poroelastic(im.prm.material, n_q, coef);
+  const bool transient = im.last_dt > 0.0;
   double flux = 0.0;
   for (const auto& cell : im.dof_handler.active_cell_iterators()) {
-    for (const auto f : cell->face_indices()) {
-      if (!cell->face(f)->at_boundary() ||
-          cell->face(f)->boundary_id() != static_cast<types::boundary_id>(boundary)) {
-        continue;
+    fv.reinit(cell);
+    fv[p_ex].get_function_values(weight, w);
+    bool touches = false;
+    for (const double v : w) {
+      touches = touches || v != 0.0;
+    }
+    if (!touches) {
+      continue;
+    }
+    fv[p_ex].get_function_gradients(weight, grad_w);
+    fv[p_ex].get_function_gradients(im.solution, grad_p);
+    if (transient) {
+      fv[p_ex].get_function_values(im.solution, p_new);
+      fv[p_ex].get_function_values(im.old_solution, p_old);
+      fv[u_ex].get_function_divergences(im.solution, div_new);
+      fv[u_ex].get_function_divergences(im.old_solution, div_old);
+    }
+    for (unsigned int q = 0; q < n_q; ++q) {
+      double integrand = -coef.mobility[q] * (grad_p[q] * grad_w[q]);
+      if (transient) {
+        integrand -= (coef.inverse_biot_modulus[q] * (p_new[q] - p_old[q]) +
+                      coef.biot_coefficient[q] * (div_new[q] - div_old[q])) /
+                     im.last_dt * w[q];
       }
-      fv.reinit(cell, f);
-      fv[p_ex].get_function_gradients(im.solution, grad);
-      for (unsigned int q = 0; q < face_quadrature.size(); ++q) {
-        flux += -mobility * (grad[q] * fv.normal_vector(q)) * fv.JxW(q);
-      }
+      flux += integrand * fv.JxW(q);
     }
   }
+  // Prescribed flux on other boundaries sharing nodes with this one is not subtracted: named
+  // boundaries with flux conditions should not touch the one measured.
   return flux;
 }
 

@@ -1,6 +1,8 @@
 # FEM tests (link sandbridge_fem only). Each executable is one ctest entry; all are small meshes.
 set(_fem_tests
   test_fem_elastic
+  test_fem_flow
+  test_fem_consolidation
 )
 foreach(_t IN LISTS _fem_tests)
   add_executable(${_t} ${_t}.cc)

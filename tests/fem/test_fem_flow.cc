@@ -1,0 +1,83 @@
+// Steady radial Darcy flow (logarithmic profile, thesis Eq. 3.26 rate) and the drained elastic
+// annulus with radial flow against Risnes et al. (1982), thesis Eq. 3.27-3.28 with R_c = R_i.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "fem/analytic/closed_forms.h"
+#include "fem/biot_solver.h"
+#include "tests/fem/fem_test_util.h"
+
+namespace sandbridge::fem {
+namespace {
+
+using namespace testing;
+
+// Thesis Table 3.1: R_i = 8 mm, R_o = 80 mm, h = 15 mm, k = 0.6 D, mu = 1 cP, nu = 0.2.
+constexpr double kRi = 0.008, kRo = 0.08, kH = 0.015;
+constexpr double kPw = 0.0, kPo = 10.0e6, kSigma = 70.0e6;
+
+BiotParameters radial_flow_problem(unsigned int refinements) {
+  auto p = quarter_annulus(kRi, kRo, 8, 4, refinements, Element::taylor_hood);
+  p.initial.sigma_H = kSigma;
+  p.initial.sigma_h = kSigma;
+  p.initial.sigma_v = kSigma;
+  p.initial.pore_pressure = kPo;
+  p.boundary.mechanical = {mech(BoundaryId::well, MechanicalType::normal_stress, kPw),
+                           mech(BoundaryId::outer, MechanicalType::in_situ),
+                           mech(BoundaryId::symmetry_x, MechanicalType::roller),
+                           mech(BoundaryId::symmetry_y, MechanicalType::roller)};
+  p.boundary.hydraulic = {hyd(BoundaryId::well, HydraulicType::pressure, kPw),
+                          hyd(BoundaryId::outer, HydraulicType::pressure, kPo)};
+  return p;
+}
+
+TEST(FemFlow, SteadyRadialDarcyProfileAndRate) {
+  // Tolerances: pressure within 0.1 % of P_o at 6 radii; rate within 0.5 % of Eq. 3.26.
+  BiotSolver<2> solver(radial_flow_problem(2));
+  solver.solve_steady();
+  const auto& m = solver.parameters().material;
+  double max_err = 0.0;
+  for (const double r : {0.0085, 0.01, 0.015, 0.025, 0.05, 0.075}) {
+    const auto s = solver.evaluate({{r * std::cos(0.6), r * std::sin(0.6), 0.0}});
+    max_err = std::max(
+        max_err, std::abs(s[0].pressure - analytic::radial_darcy_pressure(r, kRi, kRo, kPw, kPo)));
+  }
+  // Quarter annulus, per unit thickness: total rate into the well = 4 h * flux out of the rock.
+  const double rate = 4.0 * kH * solver.boundary_flux(BoundaryId::well);
+  const double exact =
+      analytic::radial_darcy_rate(m.permeability, kH, m.viscosity, kRi, kRo, kPw, kPo);
+  const double inflow = -4.0 * kH * solver.boundary_flux(BoundaryId::outer);
+  std::printf(
+      "radial Darcy: max |p - p_exact| = %.3e Pa; rate %.6e m^3/s (Eq. 3.26: %.6e), "
+      "outer inflow %.6e\n",
+      max_err, rate, exact, inflow);
+  EXPECT_LT(max_err, 1e-3 * kPo);
+  EXPECT_NEAR(rate / exact, 1.0, 5e-3);
+  EXPECT_NEAR(inflow / exact, 1.0, 5e-3);
+}
+
+TEST(FemFlow, RisnesElasticZoneWithRadialFlow) {
+  // Total radial and hoop stress against Eq. 3.27-3.28 (R_c = R_i, sigma_rc = P_i, beta = 1),
+  // tolerance 1 % of the far-field stress.
+  BiotSolver<2> solver(radial_flow_problem(2));
+  solver.solve_steady();
+  const double nu = solver.parameters().material.poisson_ratio;
+  double max_err = 0.0;
+  for (const double r : {0.0082, 0.01, 0.015, 0.025, 0.05, 0.079}) {
+    const double th = 0.5;
+    const auto s = solver.evaluate({{r * std::cos(th), r * std::sin(th), 0.0}});
+    double rr, tt, rt;
+    to_polar(s[0].total_stress, th, rr, tt, rt);
+    const auto ex = analytic::risnes_elastic_stress(r, kRi, kRo, kPw, kSigma, kPw, kPo, nu, 1.0);
+    std::printf("r = %.4f m: sigma_r %.4e (Risnes %.4e), sigma_theta %.4e (Risnes %.4e)\n", r, rr,
+                ex.rr, tt, ex.tt);
+    max_err = std::max({max_err, std::abs(rr - ex.rr), std::abs(tt - ex.tt)});
+  }
+  EXPECT_LT(max_err, 0.01 * kSigma);
+}
+
+}  // namespace
+}  // namespace sandbridge::fem
