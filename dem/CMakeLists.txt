@@ -10,6 +10,7 @@ add_library(sandbridge_dem
   wall/walls.cc
   bench/packing.cc
   bench/bench.cc
+  verify/impact.cc
 )
 target_include_directories(sandbridge_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_dem
