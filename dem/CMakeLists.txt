@@ -11,6 +11,8 @@ add_library(sandbridge_dem
   bench/packing.cc
   bench/bench.cc
   verify/impact.cc
+  measure/measurement.cc
+  packing/box_sample.cc
 )
 target_include_directories(sandbridge_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_dem

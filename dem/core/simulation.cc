@@ -131,15 +131,35 @@ void Simulation::ensure_buffers() {
 }
 
 double Simulation::critical_time_step() const {
+  // Sum of the translational stiffnesses acting on each particle (contacts in overlap, walls,
+  // bonds), or its own stiffness when it touches nothing; dt = min sqrt(m / k_sum) and, for
+  // rotation, sqrt(I / (k_s_sum R^2)) (thesis Eq. 3.21, as PFC).
   const ParticleSystem& p = particles_;
   const std::size_t n = p.size();
-  std::vector<double> k_bond(n, 0.0), kr_bond(n, 0.0);
+  std::vector<double> k_sum(n, 0.0), ks_sum(n, 0.0), kr_bond(n, 0.0);
+  const bool linear = contact_.law == ContactLaw::linear;
+  if (linear && neighbors_.start().size() == n + 1) {
+    const auto& start = neighbors_.start();
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+        const std::uint32_t j = neighbors_.partner()[k];
+        const Vec3 d = p.position(j) + domain_.shift_vector(neighbors_.shift()[k]) - p.position(i);
+        if (norm2(d) >= (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]))
+          continue;
+        const double kn = series_stiffness(p.stiffness[i], p.stiffness[j]);
+        k_sum[i] += kn;
+        k_sum[j] += kn;
+        ks_sum[i] += contact_.shear_normal_ratio * kn;
+        ks_sum[j] += contact_.shear_normal_ratio * kn;
+      }
+  }
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
     if (bonds_.broken[b])
       continue;
     const auto& pr = bonds_.properties[b];
     for (std::uint32_t m : {bonds_.i[b], bonds_.j[b]}) {
-      k_bond[m] += pr.normal_stiffness * pr.area();
+      k_sum[m] += pr.normal_stiffness * pr.area();
+      ks_sum[m] += pr.shear_stiffness * pr.area();
       kr_bond[m] += pr.normal_stiffness * pr.inertia();
     }
   }
@@ -149,16 +169,24 @@ double Simulation::critical_time_step() const {
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_removed(i))
       continue;
-    double k = contact_.law == ContactLaw::linear ? p.stiffness[i] : 0.0;
-    for (const auto& w : walls_)
-      if (contact_.law == ContactLaw::linear)
-        k = std::max(k, series_stiffness(p.stiffness[i], w.stiffness));
-    k += k_bond[i];
+    double k = k_sum[i], ks = ks_sum[i];
+    if (linear) {
+      for (const auto& w : walls_) {
+        const WallContactGeometry geo = w.contact(p.position(i), p.radius[i]);
+        if (geo.overlap > 0.0) {
+          const double kw = series_stiffness(p.stiffness[i], w.stiffness);
+          k += kw;
+          ks += w.shear_normal_ratio * kw;
+        }
+      }
+      k = std::max(k, p.stiffness[i]);
+    }
     if (k > 0.0)
       dt = std::min(dt, std::sqrt(p.mass[i] / k));
-    if (kr_bond[i] > 0.0)
-      dt = std::min(dt, std::sqrt(1.0 / (p.inv_inertia[i] * kr_bond[i])));
-    if (contact_.law == ContactLaw::hertz_mindlin) {
+    const double r2 = p.radius[i] * p.radius[i];
+    if (ks > 0.0)
+      dt = std::min(dt, std::sqrt(1.0 / (p.inv_inertia[i] * (ks * r2 + kr_bond[i]))));
+    if (!linear) {
       const double rho = p.mass[i] / (4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3));
       dt = std::min(dt, M_PI * p.radius[i] * std::sqrt(rho / g) / (0.1631 * nu + 0.8766));
     }
@@ -198,6 +226,9 @@ void Simulation::find_contacts() {
   if (neighbors_.needs_rebuild(particles_)) {
     neighbors_.build(particles_, domain_);
     ensure_buffers();
+    // An automatic time step follows the stiffness as contacts form and break.
+    if (integration_.time_step <= 0.0)
+      dt_ = integration_.safety_factor * critical_time_step();
   }
 }
 
@@ -786,6 +817,38 @@ void Simulation::for_each_contact(
       const Vec3 force = -ks * shear[k] - fn * nrm;
       const Vec3 point = p.position(i) + (p.radius[i] - 0.5 * overlap) * nrm;
       f(i, j, point, force);
+    }
+  }
+}
+
+void Simulation::for_each_wall_contact(
+    const std::function<void(std::size_t, const Vec3&, const Vec3&)>& f) const {
+  const ParticleSystem& p = particles_;
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const Wall& wall = walls_[w];
+    const bool have_shear = w < wall_shear_.size() && wall_shear_[w].size() == p.size();
+    const double e_star = hertz_effective_modulus(contact_.young_modulus, contact_.poisson_ratio,
+                                                  wall.young_modulus, wall.poisson_ratio);
+    const double g_star = hertz_effective_shear_modulus(
+        contact_.young_modulus, contact_.poisson_ratio, wall.young_modulus, wall.poisson_ratio);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.is_removed(i))
+        continue;
+      const WallContactGeometry g = wall.contact(p.position(i), p.radius[i]);
+      if (!(g.overlap > 0.0))
+        continue;
+      double fn, ks;
+      if (contact_.law == ContactLaw::linear) {
+        const double kn = series_stiffness(p.stiffness[i], wall.stiffness);
+        fn = kn * g.overlap;
+        ks = wall.shear_normal_ratio * kn;
+      } else {
+        fn = hertz_normal_force(e_star, p.radius[i], g.overlap);
+        ks = 8.0 * g_star * std::sqrt(p.radius[i] * g.overlap);
+      }
+      const Vec3 shear = have_shear ? wall_shear_[w][i] : Vec3{};
+      const Vec3 force = -ks * shear - fn * g.normal;
+      f(i, p.position(i) + (p.radius[i] - 0.5 * g.overlap) * g.normal, force);
     }
   }
 }

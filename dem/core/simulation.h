@@ -93,8 +93,10 @@ class Simulation {
   void enable_energy(bool on);
   const EnergyBudget& energy() const { return energy_; }
 
-  /// Critical time step (s): linear law min sqrt(m / k) over particles, with bond and wall
-  /// stiffness added (thesis Eq. 3.21); Hertz-Mindlin the Rayleigh time step.
+  /// Critical time step (s), thesis Eq. 3.21 as PFC: linear law min sqrt(m / k_sum) and
+  /// sqrt(I / (ks_sum R^2)) over particles, k_sum the stiffness of the contacts, walls and bonds
+  /// acting now (the particle's own k when it touches nothing); Hertz-Mindlin the Rayleigh time
+  /// step. The automatic time step is recomputed at every neighbour-list rebuild.
   double critical_time_step() const;
   /// Builds the neighbour list and fixes the time step; throws InputError when the user's time
   /// step exceeds the critical one. Call after adding particles and walls, before step().
@@ -120,6 +122,9 @@ class Simulation {
   /// force on i (N): f(i, j, contact_point, force_on_i).
   void for_each_contact(
       const std::function<void(std::size_t, std::size_t, const Vec3&, const Vec3&)>& f) const;
+  /// Visits every particle-wall contact: f(particle, contact_point, elastic force on it).
+  void for_each_wall_contact(
+      const std::function<void(std::size_t, const Vec3&, const Vec3&)>& f) const;
 
  private:
   template <ContactLaw L, bool kEnergy>

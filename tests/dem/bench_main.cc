@@ -2,4 +2,6 @@
 // profiling without the rest of the application.
 #include "apps/bench/bench_dem.h"
 
-int main(int argc, char** argv) { return sandbridge::apps::run_bench_dem(argc - 1, argv + 1); }
+int main(int argc, char** argv) {
+  return sandbridge::apps::run_bench_dem(argc - 1, argv + 1);
+}

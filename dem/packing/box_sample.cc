@@ -1,0 +1,131 @@
+#include "dem/packing/box_sample.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "dem/core/parameters.h"
+#include "dem/core/simulation.h"
+
+namespace sandbridge::dem {
+
+void add_random_spheres_in_box(Simulation& sim, const BoxSampleRequest& q) {
+  if (!(q.radius_min > 0.0 && q.radius_max >= q.radius_min))
+    throw InputError("radius range",
+                     std::to_string(q.radius_min) + " .. " + std::to_string(q.radius_max),
+                     "0 < min <= max");
+  const Vec3 L = q.upper - q.lower;
+  const double cell = 2.0 * q.radius_max;
+  const int nx = std::max(1, static_cast<int>(L.x / cell)),
+            ny = std::max(1, static_cast<int>(L.y / cell)),
+            nz = std::max(1, static_cast<int>(L.z / cell));
+  std::vector<std::vector<std::uint32_t>> cells(static_cast<std::size_t>(nx) * ny * nz);
+  std::vector<Vec3> pos;
+  std::vector<double> rad;
+  std::mt19937_64 rng(q.seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  auto cell_of = [&](const Vec3& p, int& cx, int& cy, int& cz) {
+    cx = std::min(nx - 1, std::max(0, static_cast<int>((p.x - q.lower.x) / (L.x / nx))));
+    cy = std::min(ny - 1, std::max(0, static_cast<int>((p.y - q.lower.y) / (L.y / ny))));
+    cz = std::min(nz - 1, std::max(0, static_cast<int>((p.z - q.lower.z) / (L.z / nz))));
+  };
+  double solid = 0.0;
+  std::size_t attempts = 0;
+  while (pos.size() < q.n_particles) {
+    if (++attempts > 500 * q.n_particles + 1000) {
+      char b[128];
+      std::snprintf(b, sizeof b, "%zu particles (solid fraction %.3f reached)", pos.size(),
+                    solid / (L.x * L.y * L.z));
+      throw InputError("number of particles", std::to_string(q.n_particles),
+                       std::string("at most what fits without overlap: ") + b);
+    }
+    const double r = q.radius_min + (q.radius_max - q.radius_min) * u(rng);
+    const Vec3 p{q.lower.x + r + (L.x - 2 * r) * u(rng), q.lower.y + r + (L.y - 2 * r) * u(rng),
+                 q.lower.z + r + (L.z - 2 * r) * u(rng)};
+    int cx, cy, cz;
+    cell_of(p, cx, cy, cz);
+    bool free = true;
+    for (int dz = -1; dz <= 1 && free; ++dz)
+      for (int dy = -1; dy <= 1 && free; ++dy)
+        for (int dx = -1; dx <= 1 && free; ++dx) {
+          const int kx = cx + dx, ky = cy + dy, kz = cz + dz;
+          if (kx < 0 || ky < 0 || kz < 0 || kx >= nx || ky >= ny || kz >= nz)
+            continue;
+          for (std::uint32_t o : cells[(static_cast<std::size_t>(kz) * ny + ky) * nx + kx]) {
+            const double s = r + rad[o];
+            if (norm2(pos[o] - p) < s * s) {
+              free = false;
+              break;
+            }
+          }
+        }
+    if (!free)
+      continue;
+    cells[(static_cast<std::size_t>(cz) * ny + cy) * nx + cx].push_back(
+        static_cast<std::uint32_t>(pos.size()));
+    pos.push_back(p);
+    rad.push_back(r);
+    solid += 4.0 / 3.0 * M_PI * r * r * r;
+  }
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    sim.add_particle(pos[i], rad[i], q.density);
+}
+
+std::size_t add_box_walls(Simulation& sim, const Vec3& lo, const Vec3& hi, double stiffness,
+                          double friction) {
+  const std::size_t first = sim.walls().size();
+  const Vec3 L = hi - lo;
+  const Wall faces[6] = {
+      Wall::plane(lo, {1, 0, 0}, L.y * L.z), Wall::plane(hi, {-1, 0, 0}, L.y * L.z),
+      Wall::plane(lo, {0, 1, 0}, L.x * L.z), Wall::plane(hi, {0, -1, 0}, L.x * L.z),
+      Wall::plane(lo, {0, 0, 1}, L.x * L.y), Wall::plane(hi, {0, 0, -1}, L.x * L.y)};
+  for (Wall w : faces) {
+    w.stiffness = stiffness;
+    w.friction = friction;
+    sim.walls().push_back(w);
+  }
+  return first;
+}
+
+ConsolidationResult consolidate_box(Simulation& sim, std::size_t first, const Vec3& target,
+                                    double stress_tolerance, double force_tolerance,
+                                    long max_steps) {
+  std::vector<Wall>& walls = sim.walls();
+  const double t[3] = {target.x, target.y, target.z};
+  for (int k = 0; k < 6; ++k) {
+    Wall& w = walls[first + static_cast<std::size_t>(k)];
+    w.servo = true;
+    w.target_stress = t[k / 2];
+  }
+  ConsolidationResult r;
+  const long check_every = 100;
+  for (long s = 0; s < max_steps; s += check_every) {
+    // Areas follow the walls: each face spans the other two extents.
+    const double ex = walls[first + 1].point.x - walls[first].point.x;
+    const double ey = walls[first + 3].point.y - walls[first + 2].point.y;
+    const double ez = walls[first + 5].point.z - walls[first + 4].point.z;
+    walls[first].area = walls[first + 1].area = ey * ez;
+    walls[first + 2].area = walls[first + 3].area = ex * ez;
+    walls[first + 4].area = walls[first + 5].area = ex * ey;
+    sim.step(check_every);
+    r.steps = s + check_every;
+    bool stresses_ok = true;
+    for (int k = 0; k < 6; ++k) {
+      r.wall_stress[static_cast<std::size_t>(k)] =
+          walls[first + static_cast<std::size_t>(k)].stress();
+      if (std::abs(r.wall_stress[static_cast<std::size_t>(k)] - t[k / 2]) >
+          stress_tolerance * std::abs(t[k / 2]))
+        stresses_ok = false;
+    }
+    r.unbalanced_force_ratio = sim.unbalanced_force_ratio();
+    if (stresses_ok && r.unbalanced_force_ratio < force_tolerance) {
+      r.converged = true;
+      break;
+    }
+  }
+  return r;
+}
+
+}  // namespace sandbridge::dem

@@ -1,0 +1,46 @@
+#pragma once
+// Sample preparation in a box: random sequential addition of spheres with a uniform radius
+// distribution (seeded, reproducible), six plane walls, and servo consolidation of the walls to
+// a target stress until the unbalanced-force ratio is below a tolerance (1 % as the thesis).
+
+#include <array>
+#include <cstdint>
+
+#include "dem/core/vec3.h"
+
+namespace sandbridge::dem {
+
+class Simulation;
+
+struct BoxSampleRequest {
+  Vec3 lower{0, 0, 0}, upper{0.01, 0.01, 0.01};  ///< m
+  std::size_t n_particles = 1000;
+  double radius_min = 0.5e-3, radius_max = 0.5e-3;  ///< m, uniform distribution
+  double density = 2650.0;                          ///< kg/m^3
+  std::uint64_t seed = 1;
+};
+
+/// Adds n non-overlapping spheres inside the box; throws InputError naming the fraction reached
+/// when they do not fit.
+void add_random_spheres_in_box(Simulation& sim, const BoxSampleRequest& request);
+
+/// Adds six plane walls on the faces of the box (x-, x+, y-, y+, z-, z+), returns the index of
+/// the first.
+std::size_t add_box_walls(Simulation& sim, const Vec3& lower, const Vec3& upper, double stiffness,
+                          double friction);
+
+struct ConsolidationResult {
+  bool converged = false;
+  long steps = 0;
+  double unbalanced_force_ratio = 0.0;
+  std::array<double, 6> wall_stress{};  ///< Pa, compression positive
+};
+
+/// Servo-controls the six box walls starting at `first_wall` toward the principal stresses
+/// (sx, sy, sz) (Pa), cycling until every wall stress is within stress_tolerance of its target
+/// and the unbalanced-force ratio is below force_tolerance, or max_steps.
+ConsolidationResult consolidate_box(Simulation& sim, std::size_t first_wall,
+                                    const Vec3& target_stress, double stress_tolerance,
+                                    double force_tolerance, long max_steps);
+
+}  // namespace sandbridge::dem
