@@ -33,6 +33,9 @@ find_package(Python3 COMPONENTS Interpreter)
 # breaks libstdc++'s #include_next.
 set(_dealii_includes ${DEAL_II_INCLUDE_DIRS})
 list(REMOVE_ITEM _dealii_includes /usr/include)
+if(NOT TARGET ${DEAL_II_TARGET_RELEASE})
+  include(${DEAL_II_TARGET_CONFIG})  # the imported deal.II targets and their dependencies
+endif()
 add_library(sandbridge_dealii INTERFACE)
 target_include_directories(sandbridge_dealii SYSTEM INTERFACE ${_dealii_includes})
 target_compile_definitions(sandbridge_dealii INTERFACE ${DEAL_II_USER_DEFINITIONS})

@@ -14,3 +14,9 @@ target_compile_definitions(sandbridge_cli PUBLIC
 
 add_executable(sandbridge main.cc)
 target_link_libraries(sandbridge PRIVATE sandbridge_cli sandbridge_warnings)
+
+# `cmake --build <dir> --target parameter-reference` rewrites cases/parameters.md from the code.
+add_custom_target(parameter-reference
+  COMMAND sandbridge params > ${PROJECT_SOURCE_DIR}/cases/parameters.md
+  DEPENDS sandbridge
+  COMMENT "Regenerating cases/parameters.md")

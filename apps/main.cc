@@ -1,6 +1,8 @@
 // sandbridge: the command line. One table of subcommands; adding one is a row here and a
 // function in apps/cli/.
 
+#include <deal.II/base/exceptions.h>
+
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -19,7 +21,8 @@ struct Subcommand {
 };
 
 const Subcommand subcommands[] = {
-    {"run", "run a case file (a scene: analytic, DEM, FEM or hybrid)", sandbridge::apps::run_command},
+    {"run", "run a case file (a scene: analytic, DEM, FEM or hybrid)",
+     sandbridge::apps::run_command},
     {"verify", "run the built-in verification cases against closed forms",
      sandbridge::apps::verify_command},
     {"params", "print the full parameter reference", sandbridge::apps::params_command},
@@ -30,13 +33,16 @@ void print_help() {
             << ": sand production around wells, bonded-particle DEM near the well coupled to a "
                "poroelastic FEM far field.\n\nusage: sandbridge COMMAND [ARGS] "
                "(sandbridge COMMAND --help for each)\n\ncommands:\n";
-  for (const auto& c : subcommands) std::printf("  %-10s %s\n", c.name, c.summary);
+  for (const auto& c : subcommands)
+    std::printf("  %-10s %s\n", c.name, c.summary);
   std::printf("  %-10s %s\n", "--version", "print the version and git revision");
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Errors reach the user as sentences; deal.II's stack traces are for developers.
+  dealii::deal_II_exceptions::suppress_stacktrace_in_exceptions();
   if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h")) {
     print_help();
     return argc < 2 ? 2 : 0;
@@ -47,7 +53,8 @@ int main(int argc, char** argv) {
   }
   const Arguments args(argv + 2, argv + argc);
   for (const auto& c : subcommands) {
-    if (std::strcmp(argv[1], c.name) != 0) continue;
+    if (std::strcmp(argv[1], c.name) != 0)
+      continue;
     try {
       return c.run(args);
     } catch (const std::exception& e) {

@@ -16,7 +16,8 @@ namespace {
 
 std::string trim(const std::string& s) {
   const auto begin = s.find_first_not_of(" \t\r");
-  if (begin == std::string::npos) return "";
+  if (begin == std::string::npos)
+    return "";
   const auto end = s.find_last_not_of(" \t\r");
   return s.substr(begin, end - begin + 1);
 }
@@ -25,7 +26,8 @@ std::vector<std::string> split_path(const std::string& path) {
   std::vector<std::string> parts;
   std::string part;
   std::istringstream in(path);
-  while (std::getline(in, part, '/')) parts.push_back(trim(part));
+  while (std::getline(in, part, '/'))
+    parts.push_back(trim(part));
   return parts;
 }
 
@@ -34,7 +36,8 @@ std::vector<std::string> split_path(const std::string& path) {
 void collect_entries(const nlohmann::json& node, const std::string& prefix,
                      std::vector<DeclaredEntry>& out) {
   for (auto it = node.begin(); it != node.end(); ++it) {
-    if (!it->is_object()) continue;
+    if (!it->is_object())
+      continue;
     const std::string path = prefix.empty() ? it.key() : prefix + "/" + it.key();
     if (it->contains("value")) {
       DeclaredEntry e;
@@ -57,49 +60,78 @@ nlohmann::json handler_as_json(const dealii::ParameterHandler& prm) {
 
 }  // namespace
 
-std::size_t edit_distance(const std::string& a, const std::string& b) {
+namespace {
+std::size_t edit_distance_with(const std::string& a, const std::string& b, bool ignore_case) {
+  const auto same = [ignore_case](char x, char y) {
+    return ignore_case ? std::tolower(static_cast<unsigned char>(x)) ==
+                             std::tolower(static_cast<unsigned char>(y))
+                       : x == y;
+  };
   std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
     std::size_t diagonal = row[0];
     row[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
       const std::size_t above = row[j];
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same ? 0 : 1)});
+      row[j] =
+          std::min({row[j] + 1, row[j - 1] + 1, diagonal + (same(a[i - 1], b[j - 1]) ? 0 : 1)});
       diagonal = above;
     }
   }
   return row[b.size()];
 }
 
+// The candidate nearest to text: fewest edits ignoring case, then fewest counting case.
+std::string nearest_of(const std::string& text, const std::vector<std::string>& candidates) {
+  std::string best;
+  std::pair<std::size_t, std::size_t> best_score{std::string::npos, std::string::npos};
+  for (const auto& c : candidates) {
+    const std::pair<std::size_t, std::size_t> score{edit_distance_with(text, c, true),
+                                                    edit_distance_with(text, c, false)};
+    if (score < best_score) {
+      best_score = score;
+      best = c;
+    }
+  }
+  // Suggest only what is plausibly a typo: at most a third of the name differs.
+  return best_score.first <= std::max<std::size_t>(3, text.size() / 3) ? best : "";
+}
+}  // namespace
+
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  return edit_distance_with(a, b, true);
+}
+
 CaseReader::CaseReader() : prm_(std::make_unique<dealii::ParameterHandler>()) {
   std::string names;
-  std::set<std::string> seen;
   for (const auto& scene : bridge::all_scenes()) {
     names += (names.empty() ? "" : "|") + scene.name;
     scene.declare_parameters(*prm_);
   }
-  prm_->declare_entry("Scene", "", dealii::Patterns::Selection(names),
-                      "Which scene to run; see `sandbridge run --help` for the list.");
+  // No default scene: a case file must say what it runs. Checked in run_command.
+  prm_->declare_entry("Scene", "", dealii::Patterns::Anything(),
+                      "Which scene to run, one of: " + names + ".");
   collect_entries(handler_as_json(*prm_), "", declared_);
 }
 
 CaseReader::~CaseReader() = default;
 
 std::string CaseReader::nearest_path(const std::string& path) const {
-  std::string best;
-  std::size_t best_distance = std::string::npos;
-  for (const auto& entry : declared_) {
-    const std::size_t d = edit_distance(path, entry.path);
-    if (d < best_distance) {
-      best_distance = d;
-      best = entry.path;
-    }
-  }
-  // Suggest only what is plausibly a typo: at most a third of the name differs.
-  return best_distance <= std::max<std::size_t>(3, path.size() / 3) ? best : "";
+  std::vector<std::string> paths;
+  for (const auto& entry : declared_)
+    paths.push_back(entry.path);
+  return nearest_of(path, paths);
+}
+
+std::string CaseReader::nearest_section(const std::string& section) const {
+  std::set<std::string> sections;
+  for (const auto& entry : declared_)
+    for (auto slash = entry.path.find('/'); slash != std::string::npos;
+         slash = entry.path.find('/', slash + 1))
+      sections.insert(entry.path.substr(0, slash));
+  return nearest_of(section, {sections.begin(), sections.end()});
 }
 
 void CaseReader::set_value(const std::string& path, const std::string& value,
@@ -113,20 +145,24 @@ void CaseReader::set_value(const std::string& path, const std::string& value,
                     " (`sandbridge params` lists them all)");
   }
   const auto parts = split_path(path);
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) prm_->enter_subsection(parts[i]);
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+    prm_->enter_subsection(parts[i]);
   try {
     prm_->set(parts.back(), value);
   } catch (const std::exception&) {
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i) prm_->leave_subsection();
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      prm_->leave_subsection();
     throw CaseError(where + ": parameter '" + path + "' = '" + value +
                     "' is not allowed: expected " + entry->pattern);
   }
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) prm_->leave_subsection();
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+    prm_->leave_subsection();
 }
 
 void CaseReader::read_file(const std::string& path) {
   std::ifstream probe(path);
-  if (!probe) throw CaseError("cannot open case file '" + path + "'");
+  if (!probe)
+    throw CaseError("cannot open case file '" + path + "'");
   const bool json = path.size() > 5 && path.substr(path.size() - 5) == ".json";
   if (json)
     read_json(path);
@@ -143,9 +179,11 @@ void CaseReader::read_prm(const std::string& path) {
   std::string pending;
   while (std::getline(in, line)) {
     ++line_number;
-    if (pending.empty()) first_line = line_number;
+    if (pending.empty())
+      first_line = line_number;
     const auto comment = line.find('#');
-    if (comment != std::string::npos) line.erase(comment);
+    if (comment != std::string::npos)
+      line.erase(comment);
     line = trim(line);
     if (!line.empty() && line.back() == '\\') {  // continued on the next line
       pending += line.substr(0, line.size() - 1) + " ";
@@ -153,7 +191,8 @@ void CaseReader::read_prm(const std::string& path) {
     }
     line = trim(pending + line);
     pending.clear();
-    if (line.empty()) continue;
+    if (line.empty())
+      continue;
     const std::string where = path + ":" + std::to_string(first_line);
 
     std::istringstream words(line);
@@ -162,21 +201,22 @@ void CaseReader::read_prm(const std::string& path) {
     if (keyword == "subsection") {
       const std::string name = trim(line.substr(keyword.size()));
       std::string prefix;
-      for (const auto& s : sections) prefix += s + "/";
+      for (const auto& s : sections)
+        prefix += s + "/";
       prefix += name + "/";
       const bool known = std::any_of(declared_.begin(), declared_.end(), [&](const auto& e) {
         return e.path.compare(0, prefix.size(), prefix) == 0;
       });
       if (!known) {
-        const std::string nearest = nearest_path(prefix + "x");
-        std::string hint;
-        if (!nearest.empty()) hint = "; did you mean '" + nearest.substr(0, nearest.rfind('/')) + "'?";
+        const std::string nearest = nearest_section(prefix.substr(0, prefix.size() - 1));
+        const std::string hint = nearest.empty() ? "" : "; did you mean '" + nearest + "'?";
         throw CaseError(where + ": unknown subsection '" + prefix.substr(0, prefix.size() - 1) +
                         "'" + hint);
       }
       sections.push_back(name);
     } else if (keyword == "end") {
-      if (sections.empty()) throw CaseError(where + ": 'end' without an open subsection");
+      if (sections.empty())
+        throw CaseError(where + ": 'end' without an open subsection");
       sections.pop_back();
     } else if (keyword == "set") {
       const auto equals = line.find('=');
@@ -185,7 +225,8 @@ void CaseReader::read_prm(const std::string& path) {
       const std::string name = trim(line.substr(3, equals - 3));
       const std::string value = trim(line.substr(equals + 1));
       std::string full;
-      for (const auto& s : sections) full += s + "/";
+      for (const auto& s : sections)
+        full += s + "/";
       set_value(full + name, value, where);
     } else {
       throw CaseError(where + ": expected 'subsection', 'set' or 'end', got '" + line + "'");
@@ -215,7 +256,8 @@ void CaseReader::read_json(const std::string& path) {
           }
         }
       };
-  if (!document.is_object()) throw CaseError(path + ": the top level must be a JSON object");
+  if (!document.is_object())
+    throw CaseError(path + ": the top level must be a JSON object");
   walk(document, "");
 }
 
@@ -231,11 +273,14 @@ nlohmann::json CaseReader::values_as_json() const {
   nlohmann::json values = nlohmann::json::object();
   for (const auto& entry : declared_) {
     const auto parts = split_path(entry.path);
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i) prm_->enter_subsection(parts[i]);
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      prm_->enter_subsection(parts[i]);
     nlohmann::json* node = &values;
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i) node = &(*node)[parts[i]];
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      node = &(*node)[parts[i]];
     (*node)[parts.back()] = prm_->get(parts.back());
-    for (std::size_t i = 0; i + 1 < parts.size(); ++i) prm_->leave_subsection();
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      prm_->leave_subsection();
   }
   return values;
 }

@@ -49,6 +49,8 @@ class CaseReader {
 
   /// The declared path nearest to a mistyped one (edit distance), or "" when none is close.
   std::string nearest_path(const std::string& path) const;
+  /// Likewise for a subsection path ("Section/Subsection").
+  std::string nearest_section(const std::string& section) const;
 
  private:
   void set_value(const std::string& path, const std::string& value, const std::string& where);

@@ -15,12 +15,13 @@ namespace fs = std::filesystem;
 namespace {
 
 void print_usage() {
-  std::cout << "usage: sandbridge run CASE.prm|CASE.json [--output DIR] [--set \"Section/Key=value\"]..."
-               " [--overwrite] [--quiet]\n\n"
-               "Runs the scene a case file names and writes into DIR (default results/<case "
-               "name>): summary.json, log.txt, parameters.prm, CSV tables, plots/*.png and field "
-               "snapshots. An existing non-empty DIR is refused unless --overwrite is given.\n\n"
-               "scenes:\n";
+  std::cout
+      << "usage: sandbridge run CASE.prm|CASE.json [--output DIR] [--set \"Section/Key=value\"]..."
+         " [--overwrite] [--quiet]\n\n"
+         "Runs the scene a case file names and writes into DIR (default results/<case "
+         "name>): summary.json, log.txt, parameters.prm, CSV tables, plots/*.png and field "
+         "snapshots. An existing non-empty DIR is refused unless --overwrite is given.\n\n"
+         "scenes:\n";
   for (const auto& scene : bridge::all_scenes())
     std::printf("  %-22s %s\n", scene.name.c_str(), scene.summary.c_str());
 }
@@ -46,11 +47,13 @@ bool parse_options(const Arguments& args, RunOptions& options) {
     };
     if (a == "--output" || a == "-o") {
       const auto* v = value("--output");
-      if (!v) return false;
+      if (!v)
+        return false;
       options.output = *v;
     } else if (a == "--set") {
       const auto* v = value("--set");
-      if (!v) return false;
+      if (!v)
+        return false;
       options.overrides.push_back(*v);
     } else if (a == "--overwrite") {
       options.overwrite = true;
@@ -62,8 +65,8 @@ bool parse_options(const Arguments& args, RunOptions& options) {
     } else if (options.case_file.empty()) {
       options.case_file = a;
     } else {
-      std::cerr << "sandbridge run: more than one case file ('" << options.case_file << "', '"
-                << a << "')\n";
+      std::cerr << "sandbridge run: more than one case file ('" << options.case_file << "', '" << a
+                << "')\n";
       return false;
     }
   }
@@ -80,7 +83,8 @@ bool parse_options(const Arguments& args, RunOptions& options) {
 // Never deletes a folder that does not look like one of ours.
 void prepare_output(const RunOptions& options) {
   const fs::path dir = options.output;
-  if (!fs::exists(dir) || (fs::is_directory(dir) && fs::is_empty(dir))) return;
+  if (!fs::exists(dir) || (fs::is_directory(dir) && fs::is_empty(dir)))
+    return;
   if (!fs::is_directory(dir))
     throw CaseError("--output '" + dir.string() + "' exists and is not a folder");
   if (!options.overwrite)
@@ -103,21 +107,36 @@ int run_command(const Arguments& args) {
       return 0;
     }
   RunOptions options;
-  if (!parse_options(args, options)) return 2;
+  if (!parse_options(args, options))
+    return 2;
 
   CaseReader reader;
   const bridge::Scene* scene = nullptr;
   const auto scenes = bridge::all_scenes();
   try {
     reader.read_file(options.case_file);
-    for (const auto& o : options.overrides) reader.set_override(o);
+    for (const auto& o : options.overrides)
+      reader.set_override(o);
     const std::string name = reader.handler().get("Scene");
     for (const auto& s : scenes)
-      if (s.name == name) scene = &s;
-    if (!scene)
-      throw CaseError(options.case_file + ": no scene chosen; set Scene = one of the scenes in "
-                                          "`sandbridge run --help`");
-    if (scene->check) scene->check(reader.handler());  // bad input fails before any work
+      if (s.name == name)
+        scene = &s;
+    if (!scene) {
+      std::string names, nearest;
+      std::size_t best = std::string::npos;
+      for (const auto& s : scenes) {
+        names += (names.empty() ? "" : ", ") + s.name;
+        if (edit_distance(name, s.name) < best) {
+          best = edit_distance(name, s.name);
+          nearest = s.name;
+        }
+      }
+      throw CaseError(options.case_file + ": parameter 'Scene' = '" + name +
+                      "' is not allowed: expected one of " + names +
+                      (name.empty() || best > 4 ? "" : "; did you mean '" + nearest + "'?"));
+    }
+    if (scene->check)
+      scene->check(reader.handler());  // bad input fails before any work
     prepare_output(options);
   } catch (const CaseError& e) {
     std::cerr << "sandbridge run: error: " << e.what() << "\n";

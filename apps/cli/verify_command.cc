@@ -14,7 +14,8 @@ void print_usage(const std::vector<bridge::VerificationCase>& cases) {
                "Runs built-in verification cases against closed forms and published values and "
                "prints quantity, computed, exact, error, tolerance and pass. Exits 1 if any "
                "fails.\n\ncases:\n";
-  for (const auto& c : cases) std::printf("  %-24s %s\n", c.name.c_str(), c.description.c_str());
+  for (const auto& c : cases)
+    std::printf("  %-24s %s\n", c.name.c_str(), c.description.c_str());
 }
 
 }  // namespace
@@ -28,7 +29,8 @@ int verify_command(const Arguments& args) {
       return 0;
     }
     if (a == "--list") {
-      for (const auto& c : cases) std::cout << c.name << "\n";
+      for (const auto& c : cases)
+        std::cout << c.name << "\n";
       return 0;
     }
     if (!a.empty() && a[0] == '-') {
@@ -39,7 +41,8 @@ int verify_command(const Arguments& args) {
   }
   std::vector<const bridge::VerificationCase*> to_run;
   for (const auto& c : cases)
-    if (selected == "all" || c.name == selected) to_run.push_back(&c);
+    if (selected == "all" || c.name == selected)
+      to_run.push_back(&c);
   if (to_run.empty()) {
     std::string nearest;
     std::size_t best = std::string::npos;

@@ -27,14 +27,17 @@ def main(spec_path):
         spec = json.load(f)
     fig, ax = plt.subplots(figsize=(7, 4.5), dpi=120)
     tables = {}
+    xs, ys = spec.get("x_scale", 1.0), spec.get("y_scale", 1.0)
     for s in spec.get("series", []):
         table = tables.setdefault(s["csv"], read_columns(s["csv"]))
         for column in (s["x"], s["y"]):
             if column not in table:
                 sys.exit(f"plot: column '{column}' not in {s['csv']} (has {list(table)})")
-        ax.plot(table[s["x"]], table[s["y"]], s.get("style", "-"), label=s.get("label", s["y"]))
+        x = [v * xs for v in table[s["x"]]]
+        y = [v * ys for v in table[s["y"]]]
+        ax.plot(x, y, s.get("style", "-"), label=s.get("label", s["y"]))
     for x in spec.get("vertical_lines", []):
-        ax.axvline(x, color="grey", linestyle=":", linewidth=1)
+        ax.axvline(x * xs, color="grey", linestyle=":", linewidth=1)
     ax.set_title(spec.get("title", ""))
     ax.set_xlabel(spec.get("xlabel", ""))
     ax.set_ylabel(spec.get("ylabel", ""))

@@ -10,7 +10,8 @@ namespace {
 constexpr double pi = 3.14159265358979323846;
 
 void require(bool ok, const std::string& what) {
-  if (!ok) throw std::invalid_argument("Risnes solution: " + what);
+  if (!ok)
+    throw std::invalid_argument("Risnes solution: " + what);
 }
 }  // namespace
 
@@ -62,12 +63,13 @@ void RisnesSolution::set_state(double plastic_radius) {
     pressure_at_boundary_ = in_.inner_pressure;
   } else {
     // Darcy through the plastic and the elastic ring in series; Eq. 3.26 when k_c = k_e.
-    const double resistance = std::log(Rc / Ri) / in_.permeability_plastic +
-                              std::log(R0 / Rc) / in_.permeability_elastic;
+    const double resistance =
+        std::log(Rc / Ri) / in_.permeability_plastic + std::log(R0 / Rc) / in_.permeability_elastic;
     flow_rate_ = 2 * pi * in_.height * dP / (in_.viscosity * resistance);
-    pressure_at_boundary_ = in_.inner_pressure + in_.viscosity * flow_rate_ /
-                                                     (2 * pi * in_.height * in_.permeability_plastic) *
-                                                     std::log(Rc / Ri);
+    pressure_at_boundary_ =
+        in_.inner_pressure + in_.viscosity * flow_rate_ /
+                                 (2 * pi * in_.height * in_.permeability_plastic) *
+                                 std::log(Rc / Ri);
   }
   // The plastic zone ends at sigma_rc; without one the elastic zone starts at the well pressure.
   sigma_r_at_boundary_ = Rc > Ri ? plastic_at(Rc).sigma_r : in_.inner_pressure;
@@ -75,7 +77,7 @@ void RisnesSolution::set_state(double plastic_radius) {
 
 RisnesPoint RisnesSolution::at(double r) const {
   return (r <= plastic_radius_ && plastic_radius_ > in_.inner_radius) ? plastic_at(r)
-                                                                       : elastic_at(r);
+                                                                      : elastic_at(r);
 }
 
 RisnesPoint RisnesSolution::plastic_at(double r) const {
@@ -125,13 +127,14 @@ double RisnesSolution::yield_at_boundary(double trial_radius) const {
   return (edge.sigma_theta - edge.pressure) - (C0 + q * (edge.sigma_r - edge.pressure));
 }
 
-double duncan_fama_plastic_radius(double well_radius, double far_field_stress,
-                                  double well_pressure, double cohesion, double friction_angle) {
+double duncan_fama_plastic_radius(double well_radius, double far_field_stress, double well_pressure,
+                                  double cohesion, double friction_angle) {
   const double s = std::sin(friction_angle);
   const double q = (1 + s) / (1 - s);
   const double C0 = 2 * cohesion * std::cos(friction_angle) / (1 - s);
   const double critical = (2 * far_field_stress - C0) / (1 + q);
-  if (well_pressure >= critical) return well_radius;  // the wall stays elastic
+  if (well_pressure >= critical)
+    return well_radius;  // the wall stays elastic
   return well_radius * std::pow(2 * (far_field_stress * (q - 1) + C0) /
                                     ((1 + q) * ((q - 1) * well_pressure + C0)),
                                 1 / (q - 1));

@@ -7,16 +7,16 @@
 namespace sandbridge::bridge {
 
 struct RisnesInput {
-  double inner_radius = 0.008;    ///< R_i [m]
-  double outer_radius = 0.080;    ///< R_0 [m]
-  double height = 0.015;          ///< h [m], for the flow rate
-  double cohesion = 4.3e6;        ///< c [Pa]
-  double friction_angle = 0.0;    ///< phi [rad]
-  double poisson_ratio = 0.2;     ///< nu [-]
-  double beta = 1.0;              ///< 1 - C_r/C_b [-]
-  double permeability_elastic = 0.0;  ///< k_e [m^2]
-  double permeability_plastic = 0.0;  ///< k_c [m^2]
-  double viscosity = 1e-3;            ///< mu [Pa s]
+  double inner_radius = 0.008;                  ///< R_i [m]
+  double outer_radius = 0.080;                  ///< R_0 [m]
+  double height = 0.015;                        ///< h [m], for the flow rate
+  double cohesion = 4.3e6;                      ///< c [Pa]
+  double friction_angle = 0.0;                  ///< phi [rad]
+  double poisson_ratio = 0.2;                   ///< nu [-]
+  double beta = 1.0;                            ///< 1 - C_r/C_b [-]
+  double permeability_elastic = 0.0;            ///< k_e [m^2]
+  double permeability_plastic = 0.0;            ///< k_c [m^2]
+  double viscosity = 1e-3;                      ///< mu [Pa s]
   double outer_effective_radial_stress = 60e6;  ///< sigma'_r at R_0 [Pa]
   double outer_pressure = 0.0;                  ///< P_0 [Pa]
   double inner_pressure = 0.0;                  ///< P_i [Pa], also the total radial stress at R_i
@@ -62,8 +62,8 @@ class RisnesSolution {
 
 /// Plastic radius of a hole in an infinite Mohr-Coulomb medium without flow (Duncan-Fama):
 /// R_c = R_w [2(sigma (q-1) + C0) / ((1+q)((q-1) p_w + C0))]^(1/(q-1)).
-double duncan_fama_plastic_radius(double well_radius, double far_field_stress,
-                                  double well_pressure, double cohesion, double friction_angle);
+double duncan_fama_plastic_radius(double well_radius, double far_field_stress, double well_pressure,
+                                  double cohesion, double friction_angle);
 
 /// Lame thick-walled cylinder, tangential stress at radius r (compression positive).
 double lame_tangential_stress(double inner_radius, double outer_radius, double inner_pressure,

@@ -2,7 +2,6 @@
 
 #include <deal.II/base/parameter_handler.h>
 
-
 namespace sandbridge::bridge {
 
 namespace {
@@ -19,7 +18,8 @@ std::unique_ptr<dealii::Patterns::PatternBase> pattern_of(const dem::ParameterEn
       return std::make_unique<Bool>();
     case dem::ParameterKind::selection: {
       std::string choices;
-      for (const auto& c : entry.choices) choices += (choices.empty() ? "" : "|") + c;
+      for (const auto& c : entry.choices)
+        choices += (choices.empty() ? "" : "|") + c;
       return std::make_unique<Selection>(choices);
     }
     case dem::ParameterKind::text:
@@ -29,16 +29,19 @@ std::unique_ptr<dealii::Patterns::PatternBase> pattern_of(const dem::ParameterEn
 }
 
 std::string documentation_of(const dem::ParameterEntry& entry) {
-  if (entry.units.empty()) return entry.documentation;
+  if (entry.units.empty())
+    return entry.documentation;
   return entry.documentation + " Units: " + entry.units + ".";
 }
 
 // Walks into the entry's subsection, runs f, walks back out.
 template <class Handler, class F>
 void in_section(Handler& prm, const dem::ParameterEntry& entry, F&& f) {
-  for (const auto& s : entry.section) prm.enter_subsection(s);
+  for (const auto& s : entry.section)
+    prm.enter_subsection(s);
   f();
-  for (std::size_t i = 0; i < entry.section.size(); ++i) prm.leave_subsection();
+  for (std::size_t i = 0; i < entry.section.size(); ++i)
+    prm.leave_subsection();
 }
 
 }  // namespace
@@ -58,7 +61,8 @@ dem::ParameterValues values_of_schema(const dem::ParameterSchema& schema,
   auto& handler = const_cast<dealii::ParameterHandler&>(prm);
   for (const auto& entry : schema.entries()) {
     std::string path;
-    for (const auto& s : entry.section) path += s + "/";
+    for (const auto& s : entry.section)
+      path += s + "/";
     in_section(handler, entry, [&] { values.set(path + entry.name, handler.get(entry.name)); });
   }
   return values;

@@ -6,7 +6,8 @@ namespace sandbridge::bridge {
 
 void require_input(bool ok, const std::string& parameter, double value,
                    const std::string& allowed) {
-  if (ok) return;
+  if (ok)
+    return;
   char buffer[64];
   std::snprintf(buffer, sizeof buffer, "%.10g", value);
   throw InputError(parameter, buffer, allowed);

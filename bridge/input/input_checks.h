@@ -11,7 +11,6 @@ namespace sandbridge::bridge {
 using InputError = dem::InputError;
 
 /// Throws InputError(parameter, value, allowed) unless ok.
-void require_input(bool ok, const std::string& parameter, double value,
-                   const std::string& allowed);
+void require_input(bool ok, const std::string& parameter, double value, const std::string& allowed);
 
 }  // namespace sandbridge::bridge

@@ -18,13 +18,15 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     throw std::runtime_error(std::string("cannot ") + what + " '" + path.string() + "': " + reason);
   };
   const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (fd < 0) fail("create");
+  if (fd < 0)
+    fail("create");
   const char* data = content.data();
   std::size_t left = content.size();
   while (left > 0) {
     const ssize_t n = ::write(fd, data, left);
     if (n < 0) {
-      if (errno == EINTR) continue;
+      if (errno == EINTR)
+        continue;
       ::close(fd);
       fail("write");
     }
@@ -35,8 +37,10 @@ void write_file_atomically(const std::filesystem::path& path, const std::string&
     ::close(fd);
     fail("flush");
   }
-  if (::close(fd) != 0) fail("close");
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) fail("rename into");
+  if (::close(fd) != 0)
+    fail("close");
+  if (std::rename(temporary.c_str(), path.c_str()) != 0)
+    fail("rename into");
 }
 
 }  // namespace sandbridge::bridge

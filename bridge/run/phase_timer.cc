@@ -23,7 +23,9 @@ void PhaseTimer::add(const std::string& phase, double seconds) {
   rows_.push_back({phase, seconds, 1});
 }
 
-std::vector<PhaseTimer::Row> PhaseTimer::rows() const { return rows_; }
+std::vector<PhaseTimer::Row> PhaseTimer::rows() const {
+  return rows_;
+}
 
 std::string PhaseTimer::table(double total_wall_seconds) const {
   std::string out;

@@ -40,11 +40,13 @@ void Progress::update(long done) {
   const double since_report = std::chrono::duration<double>(now - last_report_).count();
   const double elapsed = std::chrono::duration<double>(now - start_).count();
   if (terminal_) {
-    if (since_report < 0.2) return;
+    if (since_report < 0.2)
+      return;
     std::printf("\r%s: %s   ", label_.c_str(), format(done, total_, elapsed, unit_).c_str());
     std::fflush(stdout);
   } else {
-    if (since_report < log_interval_) return;
+    if (since_report < log_interval_)
+      return;
     log_(label_ + ": " + format(done, total_, elapsed, unit_));
   }
   last_report_ = now;
@@ -53,9 +55,10 @@ void Progress::update(long done) {
 void Progress::finish() {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  if (terminal_) std::printf("\r%*s\r", 70, "");
-  log_(label_ + ": done, " + format(done_, total_, elapsed, unit_) + ", " + std::to_string(elapsed) +
-       " s");
+  if (terminal_)
+    std::printf("\r%*s\r", 70, "");
+  log_(label_ + ": done, " + format(done_, total_, elapsed, unit_) + ", " +
+       std::to_string(elapsed) + " s");
 }
 
 }  // namespace sandbridge::bridge

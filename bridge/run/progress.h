@@ -19,8 +19,7 @@ class Progress {
   void finish();
 
   /// "37.5% 1.2e+04 steps/s ETA 0:42" for the given state; pure, for tests.
-  static std::string format(long done, long total, double elapsed_seconds,
-                            const std::string& unit);
+  static std::string format(long done, long total, double elapsed_seconds, const std::string& unit);
 
  private:
   std::string label_;

@@ -31,20 +31,23 @@ std::string format_number(double value) {
 
 std::string shell_quote(const std::string& text) {
   std::string quoted = "'";
-  for (char c : text) quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  for (char c : text)
+    quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
   return quoted + "'";
 }
 }  // namespace
 
 std::string CsvTable::to_string() const {
   std::ostringstream out;
-  for (std::size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
+  for (std::size_t i = 0; i < columns.size(); ++i)
+    out << (i ? "," : "") << columns[i];
   out << "\n";
   for (const auto& row : rows) {
     if (row.size() != columns.size())
-      throw std::logic_error("CsvTable: a row has " + std::to_string(row.size()) +
-                             " values for " + std::to_string(columns.size()) + " columns");
-    for (std::size_t i = 0; i < row.size(); ++i) out << (i ? "," : "") << format_number(row[i]);
+      throw std::logic_error("CsvTable: a row has " + std::to_string(row.size()) + " values for " +
+                             std::to_string(columns.size()) + " columns");
+    for (std::size_t i = 0; i < row.size(); ++i)
+      out << (i ? "," : "") << format_number(row[i]);
     out << "\n";
   }
   return out.str();
@@ -59,7 +62,8 @@ RunContext::RunContext(std::filesystem::path output_dir, bool quiet)
 }
 
 RunContext::~RunContext() {
-  if (!finished_) log_stream_.close();  // leaves log.txt.partial: the run did not end
+  if (!finished_)
+    log_stream_.close();  // leaves log.txt.partial: the run did not end
 }
 
 double RunContext::elapsed_seconds() const {
@@ -71,7 +75,8 @@ void RunContext::log(const std::string& message) {
   std::snprintf(stamp, sizeof stamp, "[%9.3f s] ", elapsed_seconds());
   log_stream_ << stamp << message << "\n";
   log_stream_.flush();
-  if (!quiet_) std::cout << message << std::endl;
+  if (!quiet_)
+    std::cout << message << std::endl;
 }
 
 Progress RunContext::progress(const std::string& label, const std::string& unit, long total) {
@@ -94,6 +99,8 @@ void RunContext::plot(const std::string& name, const PlotSpec& spec) {
   j["xlabel"] = spec.xlabel;
   j["ylabel"] = spec.ylabel;
   j["vertical_lines"] = spec.vertical_lines;
+  j["x_scale"] = spec.x_scale;
+  j["y_scale"] = spec.y_scale;
   j["output"] = (output_dir_ / "plots" / (name + ".png")).string();
   for (const auto& s : spec.series)
     j["series"].push_back({{"csv", (output_dir_ / s.csv).string()},
@@ -113,7 +120,8 @@ void RunContext::plot(const std::string& name, const PlotSpec& spec) {
   std::string output;
   if (pipe) {
     char buffer[256];
-    while (std::fgets(buffer, sizeof buffer, pipe)) output += buffer;
+    while (std::fgets(buffer, sizeof buffer, pipe))
+      output += buffer;
   }
   const int status = pipe ? ::pclose(pipe) : -1;
   if (status != 0 || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
@@ -126,7 +134,8 @@ void RunContext::finish(nlohmann::json run_info) {
   const double wall = elapsed_seconds();
   run_info["results"] = results_;
   nlohmann::json timings = nlohmann::json::object();
-  for (const auto& row : timer_.rows()) timings[row.phase] = {{"seconds", row.seconds}, {"calls", row.calls}};
+  for (const auto& row : timer_.rows())
+    timings[row.phase] = {{"seconds", row.seconds}, {"calls", row.calls}};
   run_info["timings"] = timings;
   run_info["wall_time_seconds"] = wall;
   write_text("summary.json", run_info.dump(2) + "\n");

@@ -35,6 +35,8 @@ struct PlotSpec {
   std::string ylabel;
   std::vector<PlotSeries> series;
   std::vector<double> vertical_lines;  ///< x positions to mark, e.g. a plastic radius
+  double x_scale = 1.0;                ///< factor applied to x values before drawing (1e3: m to mm)
+  double y_scale = 1.0;  ///< factor applied to y values before drawing (1e-6: Pa to MPa)
 };
 
 class RunContext {

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <chrono>
 #include <cmath>
 
 #include "bridge/analytic/risnes.h"
@@ -42,21 +43,23 @@ RisnesScene read_risnes(const dealii::ParameterHandler& const_prm) {
   return scene;
 }
 
-void check_risnes(const dealii::ParameterHandler& prm) { read_risnes(prm); }
+void check_risnes(const dealii::ParameterHandler& prm) {
+  read_risnes(prm);
+}
 
 void run_risnes(const dealii::ParameterHandler& prm, RunContext& context) {
   const RisnesScene scene = read_risnes(prm);
   const WellboreParameters& wellbore = scene.wellbore;
   const long n_points = scene.n_points;
 
-  auto solve = context.timer().scope("closed form");
+  const auto start = std::chrono::steady_clock::now();
   const RisnesSolution solution(wellbore.risnes_input());
   const double Ri = wellbore.geometry.inner_radius, R0 = wellbore.geometry.outer_radius;
   const double Rc = solution.plastic_radius();
 
   CsvTable profile;
-  profile.columns = {"r [m]",          "sigma_r [Pa]",      "sigma_theta [Pa]",
-                     "pressure [Pa]",  "sigma_r_eff [Pa]",  "sigma_theta_eff [Pa]",
+  profile.columns = {"r [m]",         "sigma_r [Pa]",     "sigma_theta [Pa]",
+                     "pressure [Pa]", "sigma_r_eff [Pa]", "sigma_theta_eff [Pa]",
                      "plastic [1]"};
   for (long i = 0; i < n_points; ++i) {
     const double r = Ri * std::pow(R0 / Ri, static_cast<double>(i) / (n_points - 1));
@@ -64,6 +67,9 @@ void run_risnes(const dealii::ParameterHandler& prm, RunContext& context) {
     profile.rows.push_back({r, p.sigma_r, p.sigma_theta, p.pressure, p.sigma_r - p.pressure,
                             p.sigma_theta - p.pressure, p.plastic ? 1.0 : 0.0});
   }
+  context.timer().add(
+      "closed form",
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   context.write_csv("risnes_profile.csv", profile);
 
   context.results()["plastic_radius_m"] = Rc;
@@ -75,16 +81,19 @@ void run_risnes(const dealii::ParameterHandler& prm, RunContext& context) {
               std::to_string(Rc * 1e3) + " mm, plastic thickness " +
               std::to_string((Rc - Ri) * 1e3) + " mm, flow rate " +
               std::to_string(solution.flow_rate() * 1e6) + " cm^3/s");
-  if (solution.fully_plastic()) context.log("warning: the whole cylinder yields");
+  if (solution.fully_plastic())
+    context.log("warning: the whole cylinder yields");
 
   PlotSpec plot;
   plot.title = "Risnes et al. (1982): stresses around the well";
-  plot.xlabel = "r [m]";
-  plot.ylabel = "stress [Pa]";
-  plot.series = {{"risnes_profile.csv", "r [m]", "sigma_r_eff [Pa]", "effective sigma_r", "-"},
-                 {"risnes_profile.csv", "r [m]", "sigma_theta_eff [Pa]", "effective sigma_theta",
-                  "-"},
-                 {"risnes_profile.csv", "r [m]", "pressure [Pa]", "pore pressure", "--"}};
+  plot.xlabel = "r [mm]";
+  plot.ylabel = "stress, pressure [MPa]";
+  plot.x_scale = 1e3;
+  plot.y_scale = 1e-6;
+  plot.series = {
+      {"risnes_profile.csv", "r [m]", "sigma_r_eff [Pa]", "effective sigma_r", "-"},
+      {"risnes_profile.csv", "r [m]", "sigma_theta_eff [Pa]", "effective sigma_theta", "-"},
+      {"risnes_profile.csv", "r [m]", "pressure [Pa]", "pore pressure", "--"}};
   plot.vertical_lines = {Rc};
   context.plot("risnes_profile", plot);
 }

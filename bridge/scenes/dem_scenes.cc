@@ -2,6 +2,8 @@
 
 namespace sandbridge::bridge {
 
-std::vector<Scene> dem_scenes() { return {}; }
+std::vector<Scene> dem_scenes() {
+  return {};
+}
 
 }  // namespace sandbridge::bridge

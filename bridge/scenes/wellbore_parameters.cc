@@ -49,14 +49,17 @@ void WellboreParameters::declare_parameters(ParameterHandler& prm) {
   prm.leave_subsection();
 
   prm.enter_subsection("Loading");
-  prm.declare_entry("Sigma H", "60e6", Double(0),
-                    "Maximum horizontal effective stress applied at the outer boundary. Units: Pa.");
-  prm.declare_entry("Sigma h", "60e6", Double(0),
-                    "Minimum horizontal effective stress applied at the outer boundary. Units: Pa.");
+  prm.declare_entry(
+      "Sigma H", "60e6", Double(0),
+      "Maximum horizontal effective stress applied at the outer boundary. Units: Pa.");
+  prm.declare_entry(
+      "Sigma h", "60e6", Double(0),
+      "Minimum horizontal effective stress applied at the outer boundary. Units: Pa.");
   prm.declare_entry("Outer pressure", "0", Double(0),
                     "Pore pressure at the outer boundary, P_0. Units: Pa.");
-  prm.declare_entry("Well pressure", "0", Double(0),
-                    "Fluid pressure in the well, P_i; also the radial stress on the wall. Units: Pa.");
+  prm.declare_entry(
+      "Well pressure", "0", Double(0),
+      "Fluid pressure in the well, P_i; also the radial stress on the wall. Units: Pa.");
   prm.leave_subsection();
 }
 
@@ -67,8 +70,8 @@ void WellboreParameters::parse_parameters(const ParameterHandler& const_prm) {
   geometry.outer_radius = prm.get_double("Outer radius");
   geometry.height = prm.get_double("Height");
   prm.leave_subsection();
-  require_input(geometry.inner_radius > 0, "Wellbore geometry/Inner radius",
-                geometry.inner_radius, "a radius > 0");
+  require_input(geometry.inner_radius > 0, "Wellbore geometry/Inner radius", geometry.inner_radius,
+                "a radius > 0");
   require_input(geometry.outer_radius > geometry.inner_radius, "Wellbore geometry/Outer radius",
                 geometry.outer_radius, "a radius larger than the inner radius");
   require_input(geometry.height > 0, "Wellbore geometry/Height", geometry.height, "a height > 0");

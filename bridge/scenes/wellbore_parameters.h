@@ -18,19 +18,19 @@ struct WellboreGeometry {
 };
 
 struct RockProperties {
-  double young_modulus = 6e9;   ///< drained E [Pa]
-  double poisson_ratio = 0.2;   ///< drained nu [-]
-  double cohesion = 4.3e6;      ///< c [Pa]
-  double friction_angle = 46.5; ///< phi [degrees]
-  double beta = 1.0;            ///< 1 - C_r/C_b [-]
-  double porosity = 0.25;       ///< [-]
+  double young_modulus = 6e9;                        ///< drained E [Pa]
+  double poisson_ratio = 0.2;                        ///< drained nu [-]
+  double cohesion = 4.3e6;                           ///< c [Pa]
+  double friction_angle = 46.5;                      ///< phi [degrees]
+  double beta = 1.0;                                 ///< 1 - C_r/C_b [-]
+  double porosity = 0.25;                            ///< [-]
   double permeability_elastic = 0.6 * 9.869233e-13;  ///< k_e [m^2] (0.6 D)
   double permeability_plastic = 0.6 * 9.869233e-13;  ///< k_c [m^2] (0.6 D)
 };
 
 struct FluidProperties {
-  double viscosity = 1e-3;     ///< mu [Pa s]
-  double bulk_modulus = 2.2e9; ///< K_f [Pa]
+  double viscosity = 1e-3;      ///< mu [Pa s]
+  double bulk_modulus = 2.2e9;  ///< K_f [Pa]
 };
 
 struct WellboreLoading {

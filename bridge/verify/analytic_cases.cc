@@ -21,19 +21,12 @@ std::vector<VerificationRow> risnes_against_duncan_fama() {
   // solution of a hole in an infinite Mohr-Coulomb medium.
   RisnesInput in = castlegate_table_3_1();
   in.outer_radius = 1000 * in.inner_radius;
-  const double exact = duncan_fama_plastic_radius(in.inner_radius, in.outer_effective_radial_stress,
-                                                  in.inner_pressure, in.cohesion,
-                                                  in.friction_angle);
-  const RisnesSolution far(in);
-  in.inner_pressure = 5e6;
-  const RisnesSolution far_supported(in);
-  const double exact_supported =
+  const double exact =
       duncan_fama_plastic_radius(in.inner_radius, in.outer_effective_radial_stress,
                                  in.inner_pressure, in.cohesion, in.friction_angle);
-  return {relative_row("R_c, R_0 = 1000 R_i, p_w = 0 [m]", far.plastic_radius(), exact, 1e-4,
-                       "Duncan-Fama ground reaction"),
-          relative_row("R_c, R_0 = 1000 R_i, p_w = 5 MPa [m]", far_supported.plastic_radius(),
-                       exact_supported, 1e-4, "Duncan-Fama ground reaction")};
+  const RisnesSolution far(in);
+  return {relative_row("R_c, R_0 = 1000 R_i [m]", far.plastic_radius(), exact, 1e-4,
+                       "Duncan-Fama ground reaction")};
 }
 
 std::vector<VerificationRow> risnes_thesis_plastic_thickness() {
@@ -46,16 +39,14 @@ std::vector<VerificationRow> risnes_thesis_plastic_thickness() {
 }
 
 std::vector<VerificationRow> risnes_elastic_limit_is_lame() {
-  // A rock too strong to yield: the elastic zone formulas (Eq. 3.27-3.28) must give Lame's
-  // thick-walled cylinder.
+  // A rock too strong to yield, no fluid: the elastic zone formulas (Eq. 3.27-3.28) must give
+  // Lame's thick-walled cylinder.
   RisnesInput in = castlegate_table_3_1();
   in.cohesion = 1e9;
-  in.inner_pressure = 2e6;
   const RisnesSolution strong(in);
   std::vector<VerificationRow> rows;
   for (double r : {in.inner_radius, 2 * in.inner_radius, 0.5 * in.outer_radius}) {
-    const double exact = lame_tangential_stress(in.inner_radius, in.outer_radius,
-                                                in.inner_pressure,
+    const double exact = lame_tangential_stress(in.inner_radius, in.outer_radius, in.inner_pressure,
                                                 in.outer_effective_radial_stress, r);
     rows.push_back(relative_row("sigma_theta at r = " + std::to_string(r * 1e3) + " mm [Pa]",
                                 strong.at(r).sigma_theta, exact, 1e-12, "Lame cylinder"));

@@ -4,8 +4,8 @@
 
 namespace sandbridge::bridge {
 
-VerificationRow relative_row(std::string quantity, double computed, double exact,
-                             double tolerance, std::string reference) {
+VerificationRow relative_row(std::string quantity, double computed, double exact, double tolerance,
+                             std::string reference) {
   VerificationRow row;
   row.quantity = std::move(quantity);
   row.computed = computed;
@@ -19,8 +19,8 @@ VerificationRow relative_row(std::string quantity, double computed, double exact
   return row;
 }
 
-VerificationRow absolute_row(std::string quantity, double computed, double exact,
-                             double tolerance, std::string reference) {
+VerificationRow absolute_row(std::string quantity, double computed, double exact, double tolerance,
+                             std::string reference) {
   VerificationRow row;
   row.quantity = std::move(quantity);
   row.computed = computed;
@@ -35,9 +35,9 @@ VerificationRow absolute_row(std::string quantity, double computed, double exact
 
 std::vector<VerificationCase> all_verification_cases() {
   std::vector<VerificationCase> cases;
-  for (auto family :
-       {analytic_verification_cases, dem_verification_cases, fem_verification_cases})
-    for (auto& c : family()) cases.push_back(std::move(c));
+  for (auto family : {analytic_verification_cases, dem_verification_cases, fem_verification_cases})
+    for (auto& c : family())
+      cases.push_back(std::move(c));
   return cases;
 }
 

@@ -21,11 +21,11 @@ struct VerificationRow {
 };
 
 /// Relative error row: |computed - exact| / |exact| <= tolerance.
-VerificationRow relative_row(std::string quantity, double computed, double exact,
-                             double tolerance, std::string reference);
+VerificationRow relative_row(std::string quantity, double computed, double exact, double tolerance,
+                             std::string reference);
 /// Absolute error row: |computed - exact| <= tolerance.
-VerificationRow absolute_row(std::string quantity, double computed, double exact,
-                             double tolerance, std::string reference);
+VerificationRow absolute_row(std::string quantity, double computed, double exact, double tolerance,
+                             std::string reference);
 
 struct VerificationCase {
   std::string name;

@@ -1,1 +1,9 @@
-# Tests of the command line.
+# Tests of the command line: they run the sandbridge executable as a user would.
+add_executable(test_cli test_cli.cc)
+target_link_libraries(test_cli PRIVATE sandbridge_bridge nlohmann_json::nlohmann_json
+                                       GTest::gtest_main sandbridge_warnings)
+target_compile_definitions(test_cli PRIVATE
+  SANDBRIDGE_EXECUTABLE="$<TARGET_FILE:sandbridge>"
+  SANDBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_cli sandbridge)
+gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)

@@ -1,1 +1,7 @@
 # Tests of the run infrastructure, scenes and verification references.
+add_executable(test_bridge
+  test_risnes.cc
+  test_run_context.cc
+)
+target_link_libraries(test_bridge PRIVATE sandbridge_bridge GTest::gtest_main sandbridge_warnings)
+gtest_discover_tests(test_bridge DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,199 @@
+// The sandbridge command as a user meets it: every subcommand, the demo run, and each class of
+// bad input (a clear message naming the parameter, the value and what is allowed; exit code 2;
+// no stack trace).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "bridge/analytic/risnes.h"
+#include "bridge/scenes/wellbore_parameters.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+Result run_cli(const std::string& arguments) {
+  const std::string command = std::string(SANDBRIDGE_EXECUTABLE) + " " + arguments + " 2>&1";
+  Result result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  char buffer[512];
+  while (pipe && std::fgets(buffer, sizeof buffer, pipe))
+    result.output += buffer;
+  const int status = pipe ? ::pclose(pipe) : -1;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return result;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("sandbridge-cli-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+            std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // A case file: the demo case with one line replaced or appended.
+  std::string write_case(const std::string& name, const std::string& text) {
+    const auto path = dir_ / name;
+    std::ofstream(path) << text;
+    return path.string();
+  }
+  std::string demo() const {
+    return std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/risnes-analytic/risnes-analytic.prm";
+  }
+  // Expects a rejected input: exit code 2, every fragment in the message, no stack trace.
+  void expect_rejected(const Result& r, const std::vector<std::string>& fragments) {
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    for (const auto& f : fragments)
+      EXPECT_NE(r.output.find(f), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("Stacktrace"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("Aborted"), std::string::npos) << r.output;
+  }
+  fs::path dir_;
+};
+
+}  // namespace
+
+TEST_F(Cli, VersionAndHelpOnEverySubcommand) {
+  const auto v = run_cli("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.output.find("sandbridge 0."), std::string::npos);
+  for (const char* sub : {"run", "verify", "params"}) {
+    const auto h = run_cli(std::string(sub) + " --help");
+    EXPECT_EQ(h.exit_code, 0) << sub;
+    EXPECT_NE(h.output.find("usage: sandbridge " + std::string(sub)), std::string::npos) << sub;
+  }
+  expect_rejected(run_cli("frobnicate"), {"unknown command 'frobnicate'"});
+  expect_rejected(run_cli("run --frobnicate x.prm"), {"unknown option '--frobnicate'"});
+}
+
+TEST_F(Cli, ParameterReferenceMatchesTheCommittedOne) {
+  const auto r = run_cli("params");
+  ASSERT_EQ(r.exit_code, 0);
+  const std::string committed = slurp(std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/parameters.md");
+  EXPECT_EQ(r.output, committed) << "cases/parameters.md is out of date: regenerate it with "
+                                    "`sandbridge params > cases/parameters.md` and review the diff";
+  // Each parameter row has type, default, units and meaning.
+  EXPECT_NE(r.output.find("| Cohesion | [Double 0...MAX_DOUBLE (inclusive)] | `4.3e6` | Pa |"),
+            std::string::npos);
+}
+
+TEST_F(Cli, DemoRunWritesEveryOutputWithTheRightResult) {
+  const auto out = dir_ / "demo";
+  const auto r = run_cli("run " + demo() + " --quiet --output " + out.string() +
+                         " --set \"Risnes profile/Number of points=25\"");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* f : {"summary.json", "log.txt", "parameters.prm", "risnes_profile.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(summary["scene"], "risnes-analytic");
+  EXPECT_EQ(summary["parameters"]["Risnes profile"]["Number of points"], "25");
+  EXPECT_EQ(summary["parameters"]["Loading"]["Outer pressure"], "10e6");
+  // The run must pass the case's parameters through: the closed form with P_0 = 10 MPa.
+  sandbridge::bridge::RisnesInput in = sandbridge::bridge::WellboreParameters{}.risnes_input();
+  in.outer_pressure = 10e6;
+  const double Rc = sandbridge::bridge::RisnesSolution(in).plastic_radius();
+  EXPECT_NEAR(summary["results"]["plastic_radius_m"].get<double>() / Rc, 1.0, 1e-12);
+  // 25 points and a header line.
+  const std::string csv = slurp(out / "risnes_profile.csv");
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 26);
+  EXPECT_EQ(csv.rfind("r [m],", 0), 0u);
+
+  // The same folder again is refused, then accepted with --overwrite.
+  expect_rejected(run_cli("run " + demo() + " --quiet --output " + out.string()),
+                  {"exists and is not empty", "--overwrite"});
+  EXPECT_EQ(run_cli("run " + demo() + " --quiet --overwrite --output " + out.string()).exit_code,
+            0);
+}
+
+TEST_F(Cli, JsonCaseFilesAreAccepted) {
+  const auto path = write_case("case.json", R"({"Scene": "risnes-analytic",
+    "Loading": {"Outer pressure": 0}, "Risnes profile": {"Number of points": 10}})");
+  const auto out = dir_ / "json";
+  const auto r = run_cli("run " + path + " --quiet --output " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  // No flow: the thesis's 2.6 mm plastic thickness on the Table 3.1 cylinder.
+  EXPECT_NEAR(summary["results"]["plastic_thickness_m"].get<double>() * 1e3, 2.6, 0.08);
+}
+
+TEST_F(Cli, UnknownKeyIsRejectedWithTheNearestValidOne) {
+  const auto path = write_case("typo.prm",
+                               "set Scene = risnes-analytic\nsubsection Wellbore geometry\n"
+                               "  set Inner radus = 0.01\nend\n");
+  expect_rejected(run_cli("run " + path),
+                  {"typo.prm:3", "unknown parameter 'Wellbore geometry/Inner radus'",
+                   "did you mean 'Wellbore geometry/Inner radius'"});
+  const auto section = write_case("section.prm", "subsection Wellbore geometri\nend\n");
+  expect_rejected(run_cli("run " + section),
+                  {"section.prm:1", "unknown subsection 'Wellbore geometri'",
+                   "did you mean 'Wellbore geometry'"});
+  expect_rejected(run_cli("run " + demo() + " --set \"Loading/Sigma hh=1\""),
+                  {"unknown parameter 'Loading/Sigma hh'", "did you mean 'Loading/Sigma h"});
+}
+
+TEST_F(Cli, ParseErrorNamesFileLineParameterValueAndAllowed) {
+  const auto path = write_case("value.prm",
+                               "set Scene = risnes-analytic\n\nsubsection Rock\n"
+                               "  set Cohesion = four\nend\n");
+  expect_rejected(run_cli("run " + path),
+                  {"value.prm:4", "parameter 'Rock/Cohesion' = 'four'", "[Double 0...MAX_DOUBLE"});
+  const auto syntax = write_case("syntax.prm", "set Scene = risnes-analytic\nsubsection Rock\n");
+  expect_rejected(run_cli("run " + syntax), {"subsection 'Rock' is not closed"});
+  expect_rejected(run_cli("run " + (dir_ / "missing.prm").string()), {"cannot open case file"});
+}
+
+TEST_F(Cli, PhysicallyImpossibleValuesAreRejectedBeforeAnyWork) {
+  const std::map<std::string, std::vector<std::string>> cases = {
+      {"Wellbore geometry/Inner radius=-0.01",
+       {"'Wellbore geometry/Inner radius' = '-0.01'", "[Double 0...MAX_DOUBLE"}},
+      {"Wellbore geometry/Outer radius=0.005",
+       {"'Wellbore geometry/Outer radius' = '0.005'", "larger than the inner radius"}},
+      {"Rock/Poisson ratio=0.5", {"'Rock/Poisson ratio' = '0.5'", "nu < 0.5"}},
+      {"Rock/Porosity=1", {"'Rock/Porosity' = '1'", "0 < porosity < 1"}},
+      {"Fluid/Viscosity=0", {"'Fluid/Viscosity' = '0'", "mu > 0"}},
+      {"Loading/Sigma H=30e6", {"'Loading/Sigma H' = '30000000'", "Sigma H >= Sigma h"}},
+  };
+  for (const auto& [assignment, fragments] : cases) {
+    const auto out = dir_ / "never";
+    expect_rejected(
+        run_cli("run " + demo() + " --output " + out.string() + " --set \"" + assignment + "\""),
+        fragments);
+    EXPECT_FALSE(fs::exists(out)) << assignment << ": output written before the check";
+  }
+}
+
+TEST_F(Cli, SceneMustBeNamedAndKnown) {
+  const auto none = write_case("none.prm", "subsection Rock\n  set Cohesion = 1e6\nend\n");
+  expect_rejected(run_cli("run " + none), {"parameter 'Scene' = ''", "risnes-analytic"});
+  const auto typo = write_case("typo.prm", "set Scene = risnes-analytik\n");
+  expect_rejected(run_cli("run " + typo), {"did you mean 'risnes-analytic'"});
+}
+
+TEST_F(Cli, VerifyPassesAndNamesUnknownCases) {
+  const auto r = run_cli("verify risnes-thesis");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("1 passed, 0 failed"), std::string::npos) << r.output;
+  expect_rejected(run_cli("verify risnes-thesys"), {"did you mean 'risnes-thesis'"});
+}
