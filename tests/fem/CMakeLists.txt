@@ -1,5 +1,6 @@
 # FEM tests (link sandbridge_fem only). Each executable is one ctest entry; all are small meshes.
 set(_fem_tests
+  test_fem_parameters
   test_fem_elastic
   test_fem_flow
   test_fem_consolidation

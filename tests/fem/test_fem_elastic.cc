@@ -155,3 +155,40 @@ TEST(FemElastic, KirschAnisotropicWithWellPressure) {
 
 }  // namespace
 }  // namespace sandbridge::fem
+
+namespace sandbridge::fem {
+namespace {
+
+TEST(FemElastic3D, LameQuarterCylinderPlaneStrain) {
+  // 3D quarter annulus with rollers on bottom and top (plane strain): wall displacement and hoop
+  // stress against Lame within 1 %.
+  auto p = testing::quarter_annulus(kRi, kRo, 4, 2, 1, Element::taylor_hood);
+  p.mesh.height = 0.1;
+  p.mesh.n_height_cells = 1;
+  p.boundary.mechanical = {testing::mech(BoundaryId::well, MechanicalType::normal_stress, kPi),
+                           testing::mech(BoundaryId::outer, MechanicalType::normal_stress, kPo),
+                           testing::mech(BoundaryId::symmetry_x, MechanicalType::roller),
+                           testing::mech(BoundaryId::symmetry_y, MechanicalType::roller),
+                           testing::mech(BoundaryId::bottom, MechanicalType::roller),
+                           testing::mech(BoundaryId::top, MechanicalType::roller)};
+  p.boundary.hydraulic = {testing::hyd(BoundaryId::well, HydraulicType::pressure, 0.0)};
+  BiotSolver<3> solver(p);
+  solver.solve_steady();
+  const auto& m = solver.parameters().material;
+  const double th = 0.6, r = 0.15;
+  const auto s = solver.evaluate({{r * std::cos(th), r * std::sin(th), 0.05}});
+  const double ur = s[0].displacement[0] * std::cos(th) + s[0].displacement[1] * std::sin(th);
+  const double ur_exact =
+      analytic::lame_radial_displacement(r, kRi, kRo, kPi, kPo, m.shear_modulus(), m.poisson_ratio);
+  double rr, tt, rt;
+  testing::to_polar(s[0].total_stress, th, rr, tt, rt);
+  const auto ex = analytic::lame_stress(r, kRi, kRo, kPi, kPo);
+  std::printf("3D Lame: u_r %.5e (exact %.5e), sigma_theta %.5e (exact %.5e), %zu dofs\n", ur,
+              ur_exact, tt, ex.tt, solver.n_dofs());
+  EXPECT_NEAR(ur / ur_exact, 1.0, 1e-2);
+  EXPECT_NEAR(tt / ex.tt, 1.0, 1e-2);
+  EXPECT_NEAR(s[0].total_stress[2], m.poisson_ratio * (ex.rr + ex.tt), 0.01 * ex.tt);
+}
+
+}  // namespace
+}  // namespace sandbridge::fem
