@@ -131,35 +131,32 @@ void Simulation::ensure_buffers() {
 }
 
 double Simulation::critical_time_step() const {
-  // Sum of the translational stiffnesses acting on each particle (contacts in overlap, walls,
-  // bonds), or its own stiffness when it touches nothing; dt = min sqrt(m / k_sum) and, for
-  // rotation, sqrt(I / (k_s_sum R^2)) (thesis Eq. 3.21, as PFC).
+  // Sum of the stiffnesses acting on each particle (contacts in overlap, walls, bonds; the
+  // larger of kn and ks per contact), or its own stiffness when it touches nothing:
+  // dt = min sqrt(m / k_sum) (thesis Eq. 3.21, as PFC). The tangential mode of a sphere has
+  // omega^2 <= 3.5 ks/m, stable for dt < 1.07 sqrt(m / ks), so it adds no tighter bound; bond
+  // bending adds sqrt(I / (kn_bar I_bond)).
   const ParticleSystem& p = particles_;
   const std::size_t n = p.size();
-  std::vector<double> k_sum(n, 0.0), ks_sum(n, 0.0), kr_bond(n, 0.0);
+  std::vector<double> k_sum(n, 0.0), kr_bond(n, 0.0);
   const bool linear = contact_.law == ContactLaw::linear;
-  if (linear && neighbors_.start().size() == n + 1) {
-    const auto& start = neighbors_.start();
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-        const std::uint32_t j = neighbors_.partner()[k];
-        const Vec3 d = p.position(j) + domain_.shift_vector(neighbors_.shift()[k]) - p.position(i);
-        if (norm2(d) >= (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]))
-          continue;
-        const double kn = series_stiffness(p.stiffness[i], p.stiffness[j]);
-        k_sum[i] += kn;
-        k_sum[j] += kn;
-        ks_sum[i] += contact_.shear_normal_ratio * kn;
-        ks_sum[j] += contact_.shear_normal_ratio * kn;
-      }
+  if (linear && neighbors_.built_for(n)) {
+    neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t s, const Vec3&) {
+      const Vec3 d = p.position(j) + domain_.shift_vector(s) - p.position(i);
+      if (norm2(d) >= (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]))
+        return;
+      const double kn = series_stiffness(p.stiffness[i], p.stiffness[j]);
+      const double k = std::max(1.0, contact_.shear_normal_ratio) * kn;
+      k_sum[i] += k;
+      k_sum[j] += k;
+    });
   }
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
     if (bonds_.broken[b])
       continue;
     const auto& pr = bonds_.properties[b];
     for (std::uint32_t m : {bonds_.i[b], bonds_.j[b]}) {
-      k_sum[m] += pr.normal_stiffness * pr.area();
-      ks_sum[m] += pr.shear_stiffness * pr.area();
+      k_sum[m] += std::max(pr.normal_stiffness, pr.shear_stiffness) * pr.area();
       kr_bond[m] += pr.normal_stiffness * pr.inertia();
     }
   }
@@ -169,23 +166,21 @@ double Simulation::critical_time_step() const {
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_removed(i))
       continue;
-    double k = k_sum[i], ks = ks_sum[i];
+    double k = k_sum[i];
     if (linear) {
       for (const auto& w : walls_) {
         const WallContactGeometry geo = w.contact(p.position(i), p.radius[i]);
         if (geo.overlap > 0.0) {
           const double kw = series_stiffness(p.stiffness[i], w.stiffness);
-          k += kw;
-          ks += w.shear_normal_ratio * kw;
+          k += std::max(1.0, w.shear_normal_ratio) * kw;
         }
       }
       k = std::max(k, p.stiffness[i]);
     }
     if (k > 0.0)
       dt = std::min(dt, std::sqrt(p.mass[i] / k));
-    const double r2 = p.radius[i] * p.radius[i];
-    if (ks > 0.0)
-      dt = std::min(dt, std::sqrt(1.0 / (p.inv_inertia[i] * (ks * r2 + kr_bond[i]))));
+    if (kr_bond[i] > 0.0)
+      dt = std::min(dt, std::sqrt(1.0 / (p.inv_inertia[i] * kr_bond[i])));
     if (!linear) {
       const double rho = p.mass[i] / (4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3));
       dt = std::min(dt, M_PI * p.radius[i] * std::sqrt(rho / g) / (0.1631 * nu + 0.8766));
@@ -267,10 +262,8 @@ template <ContactLaw L, bool kEnergy>
 void Simulation::compute_pair_forces() {
   ParticleSystem& p = particles_;
   const std::size_t n = p.size();
-  const auto& start = neighbors_.start();
-  const auto& partner = neighbors_.partner();
-  const auto& shift = neighbors_.shift();
-  Vec3* shear = neighbors_.shear().data();
+  std::vector<NeighborBlock>& blocks = neighbors_.blocks();
+  const std::size_t n_blocks = blocks.size();
   const double dt = dt_;
   const double zeta = zeta_;
   const double mu = contact_.friction;
@@ -312,60 +305,68 @@ void Simulation::compute_pair_forces() {
     }
     ThreadSums local;
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i], ki = kp[i], mi = mass[i];
-      const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
-      Vec3 fi{0, 0, 0}, ti{0, 0, 0};
-      for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-        const std::uint32_t j = partner[k];
-        const Vec3& sv = domain.shift_vector(shift[k]);
-        const Vec3 d{x[j] + sv.x - xi, y[j] + sv.y - yi, z[j] + sv.z - zi};
-        const double rsum = ri + rad[j];
-        const double d2 = norm2(d);
-        if (d2 >= rsum * rsum) {
-          if (shear[k].x != 0.0 || shear[k].y != 0.0 || shear[k].z != 0.0)
-            shear[k] = Vec3{};
-          continue;
+    for (std::size_t b = 0; b < n_blocks; ++b) {
+      NeighborBlock& blk = blocks[b];
+      const std::uint32_t* start = blk.start.data();  // by particle index - blk.begin
+      const std::uint32_t* partner = blk.partner.data();
+      const std::uint8_t* shift = blk.shift.data();
+      Vec3* shear = blk.shear.data();
+      for (std::size_t li = 0; li < blk.end - blk.begin; ++li) {
+        const std::size_t i = blk.begin + li;
+        const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i], ki = kp[i], mi = mass[i];
+        const Vec3 vi{vx[i], vy[i], vz[i]}, wi{wx[i], wy[i], wz[i]};
+        Vec3 fi{0, 0, 0}, ti{0, 0, 0};
+        for (std::uint32_t k = start[li]; k < start[li + 1]; ++k) {
+          const std::uint32_t j = partner[k];
+          const Vec3& sv = domain.shift_vector(shift[k]);
+          const Vec3 d{x[j] + sv.x - xi, y[j] + sv.y - yi, z[j] + sv.z - zi};
+          const double rsum = ri + rad[j];
+          const double d2 = norm2(d);
+          if (d2 >= rsum * rsum) {
+            if (shear[k].x != 0.0 || shear[k].y != 0.0 || shear[k].z != 0.0)
+              shear[k] = Vec3{};
+            continue;
+          }
+          const double dist = std::sqrt(d2);
+          const Vec3 nrm = (1.0 / dist) * d;
+          const double overlap = rsum - dist;
+          const double ai = ri - 0.5 * overlap, aj = rad[j] - 0.5 * overlap;
+          const Vec3 vj{vx[j], vy[j], vz[j]}, wj{wx[j], wy[j], wz[j]};
+          // Velocity of i's contact point relative to j's.
+          const Vec3 v_rel = vi - vj + cross(ai * wi + aj * wj, nrm);
+          ContactEnergy e;
+          Vec3 f;
+          if constexpr (L == ContactLaw::linear) {
+            // Series stiffness (Eq. 4.9) and dashpots for the restitution.
+            const ContactCoefficients c =
+                linear_pair_coefficients(ki, kp[j], mi, mass[j], ratio, sqrt_ratio, zeta, mu);
+            f = spring_dashpot_force<kEnergy>(c, linear_normal_force(c.kn, overlap), nrm, v_rel, dt,
+                                              shear[k], &e);
+            if constexpr (kEnergy)
+              e.strain += 0.5 * c.kn * overlap * overlap;
+          } else {
+            const double m_eff = effective_mass(mi, mass[j]);
+            const double r_star = ri * rad[j] / rsum;
+            const ContactCoefficients c =
+                hertz_mindlin_coefficients(e_star, g_star, r_star, overlap, zeta, m_eff, mu);
+            f = spring_dashpot_force<kEnergy>(c, hertz_normal_force(e_star, r_star, overlap), nrm,
+                                              v_rel, dt, shear[k], &e);
+            if constexpr (kEnergy)
+              e.strain += hertz_strain_energy(e_star, r_star, overlap);
+          }
+          const Vec3 nxf = cross(nrm, f);
+          fi += f;
+          ti += ai * nxf;
+          sink.add(j, -f, aj * nxf);
+          ++local.contacts;
+          if constexpr (kEnergy) {
+            local.strain += e.strain;
+            local.damping += e.damping;
+            local.friction += e.friction;
+          }
         }
-        const double dist = std::sqrt(d2);
-        const Vec3 nrm = (1.0 / dist) * d;
-        const double overlap = rsum - dist;
-        const double ai = ri - 0.5 * overlap, aj = rad[j] - 0.5 * overlap;
-        const Vec3 vj{vx[j], vy[j], vz[j]}, wj{wx[j], wy[j], wz[j]};
-        // Velocity of i's contact point relative to j's.
-        const Vec3 v_rel = vi - vj + cross(ai * wi + aj * wj, nrm);
-        ContactEnergy e;
-        Vec3 f;
-        if constexpr (L == ContactLaw::linear) {
-          // Series stiffness (Eq. 4.9) and dashpots for the restitution.
-          const ContactCoefficients c =
-              linear_pair_coefficients(ki, kp[j], mi, mass[j], ratio, sqrt_ratio, zeta, mu);
-          f = spring_dashpot_force<kEnergy>(c, linear_normal_force(c.kn, overlap), nrm, v_rel, dt,
-                                            shear[k], &e);
-          if constexpr (kEnergy)
-            e.strain += 0.5 * c.kn * overlap * overlap;
-        } else {
-          const double m_eff = effective_mass(mi, mass[j]);
-          const double r_star = ri * rad[j] / rsum;
-          const ContactCoefficients c =
-              hertz_mindlin_coefficients(e_star, g_star, r_star, overlap, zeta, m_eff, mu);
-          f = spring_dashpot_force<kEnergy>(c, hertz_normal_force(e_star, r_star, overlap), nrm,
-                                            v_rel, dt, shear[k], &e);
-          if constexpr (kEnergy)
-            e.strain += hertz_strain_energy(e_star, r_star, overlap);
-        }
-        const Vec3 nxf = cross(nrm, f);
-        fi += f;
-        ti += ai * nxf;
-        sink.add(j, -f, aj * nxf);
-        ++local.contacts;
-        if constexpr (kEnergy) {
-          local.strain += e.strain;
-          local.damping += e.damping;
-          local.friction += e.friction;
-        }
+        sink.add(i, fi, ti);
       }
-      sink.add(i, fi, ti);
     }
     ThreadSums& s = sums_[static_cast<std::size_t>(t)];
     s.contacts += local.contacts;
@@ -743,24 +744,19 @@ std::size_t Simulation::bond_contacts(const BondParameters& bp, std::uint64_t se
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const ParticleSystem& p = particles_;
-  const auto& start = neighbors_.start();
-  const auto& partner = neighbors_.partner();
   std::size_t created = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.is_removed(i))
-      continue;
-    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint32_t j = partner[k];
-      const Vec3 d = p.position(j) + domain_.shift_vector(neighbors_.shift()[k]) - p.position(i);
-      const double gap = norm(d) - p.radius[i] - p.radius[j];
-      if (gap > bp.gap_tolerance)
-        continue;
-      if (bp.degree_of_bonding < 1.0 && u(rng) >= bp.degree_of_bonding)
-        continue;
-      bonds_.add(static_cast<std::uint32_t>(i), j, bp.properties(p.radius[i], p.radius[j], rng));
-      ++created;
-    }
-  }
+  neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t s, const Vec3&) {
+    if (p.is_removed(i) || p.is_removed(j))
+      return;
+    const Vec3 d = p.position(j) + domain_.shift_vector(s) - p.position(i);
+    const double gap = norm(d) - p.radius[i] - p.radius[j];
+    if (gap > bp.gap_tolerance)
+      return;
+    if (bp.degree_of_bonding < 1.0 && u(rng) >= bp.degree_of_bonding)
+      return;
+    bonds_.add(i, j, bp.properties(p.radius[i], p.radius[j], rng));
+    ++created;
+  });
   // Bond stiffness lowers the critical time step.
   const double dt_crit = critical_time_step();
   if (dt_ > dt_crit) {
@@ -785,40 +781,35 @@ ContactStatistics Simulation::statistics() const {
 void Simulation::for_each_contact(
     const std::function<void(std::size_t, std::size_t, const Vec3&, const Vec3&)>& f) const {
   const ParticleSystem& p = particles_;
-  const auto& start = neighbors_.start();
-  const auto& partner = neighbors_.partner();
-  const auto& shear = neighbors_.shear();
   const double e_star = hertz_effective_modulus(contact_.young_modulus, contact_.poisson_ratio,
                                                 contact_.young_modulus, contact_.poisson_ratio);
   const double g_star =
       hertz_effective_shear_modulus(contact_.young_modulus, contact_.poisson_ratio,
                                     contact_.young_modulus, contact_.poisson_ratio);
-  if (start.size() != p.size() + 1)
+  if (!neighbors_.built_for(p.size()))
     return;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint32_t j = partner[k];
-      const Vec3 d = p.position(j) + domain_.shift_vector(neighbors_.shift()[k]) - p.position(i);
-      const double dist = norm(d);
-      const double overlap = p.radius[i] + p.radius[j] - dist;
-      if (!(overlap > 0.0))
-        continue;
-      const Vec3 nrm = (1.0 / dist) * d;
-      double fn, ks;
-      if (contact_.law == ContactLaw::linear) {
-        const double kn = series_stiffness(p.stiffness[i], p.stiffness[j]);
-        fn = kn * overlap;
-        ks = contact_.shear_normal_ratio * kn;
-      } else {
-        const double r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-        fn = hertz_normal_force(e_star, r_star, overlap);
-        ks = 8.0 * g_star * std::sqrt(r_star * overlap);
-      }
-      const Vec3 force = -ks * shear[k] - fn * nrm;
-      const Vec3 point = p.position(i) + (p.radius[i] - 0.5 * overlap) * nrm;
-      f(i, j, point, force);
-    }
-  }
+  neighbors_.for_each_pair(
+      [&](std::uint32_t i, std::uint32_t j, std::uint8_t s, const Vec3& shear) {
+        const Vec3 d = p.position(j) + domain_.shift_vector(s) - p.position(i);
+        const double dist = norm(d);
+        const double overlap = p.radius[i] + p.radius[j] - dist;
+        if (!(overlap > 0.0))
+          return;
+        const Vec3 nrm = (1.0 / dist) * d;
+        double fn, ks;
+        if (contact_.law == ContactLaw::linear) {
+          const double kn = series_stiffness(p.stiffness[i], p.stiffness[j]);
+          fn = kn * overlap;
+          ks = contact_.shear_normal_ratio * kn;
+        } else {
+          const double r_star = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+          fn = hertz_normal_force(e_star, r_star, overlap);
+          ks = 8.0 * g_star * std::sqrt(r_star * overlap);
+        }
+        const Vec3 force = -ks * shear - fn * nrm;
+        const Vec3 point = p.position(i) + (p.radius[i] - 0.5 * overlap) * nrm;
+        f(i, j, point, force);
+      });
 }
 
 void Simulation::for_each_wall_contact(

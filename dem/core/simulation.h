@@ -93,10 +93,10 @@ class Simulation {
   void enable_energy(bool on);
   const EnergyBudget& energy() const { return energy_; }
 
-  /// Critical time step (s), thesis Eq. 3.21 as PFC: linear law min sqrt(m / k_sum) and
-  /// sqrt(I / (ks_sum R^2)) over particles, k_sum the stiffness of the contacts, walls and bonds
-  /// acting now (the particle's own k when it touches nothing); Hertz-Mindlin the Rayleigh time
-  /// step. The automatic time step is recomputed at every neighbour-list rebuild.
+  /// Critical time step (s), thesis Eq. 3.21 as PFC: linear law min sqrt(m / k_sum) over
+  /// particles, k_sum the stiffness of the contacts, walls and bonds acting now (the particle's
+  /// own k when it touches nothing), and sqrt(I / (kn_bar I_bond)) for bond bending;
+  /// Hertz-Mindlin the Rayleigh time step. The automatic time step is recomputed at every neighbour-list rebuild.
   double critical_time_step() const;
   /// Builds the neighbour list and fixes the time step; throws InputError when the user's time
   /// step exceeds the critical one. Call after adding particles and walls, before step().

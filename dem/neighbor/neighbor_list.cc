@@ -1,5 +1,7 @@
 #include "dem/neighbor/neighbor_list.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,16 +32,26 @@ void NeighborList::set_skin_fraction(double f) {
   skin_fraction_ = f;
 }
 
-long NeighborList::find(std::uint32_t i, std::uint32_t j) const {
+const Vec3* NeighborList::find(std::uint32_t i, std::uint32_t j) const {
   if (i > j)
     std::swap(i, j);
-  if (i + 1 >= start_.size())
-    return -1;
-  const auto b = partner_.begin() + start_[i], e = partner_.begin() + start_[i + 1];
-  const auto it = std::lower_bound(b, e, j);
-  if (it == e || *it != j)
-    return -1;
-  return static_cast<long>(it - partner_.begin());
+  const std::size_t b = block_used_ > 0 ? i / block_used_ : 0;
+  if (b >= blocks_.size() || i >= blocks_[b].end)
+    return nullptr;
+  const NeighborBlock& blk = blocks_[b];
+  const auto first = blk.partner.begin() + blk.start[i - blk.begin];
+  const auto last = blk.partner.begin() + blk.start[i - blk.begin + 1];
+  const auto it = std::lower_bound(first, last, j);
+  if (it == last || *it != j)
+    return nullptr;
+  return &blk.shear[static_cast<std::size_t>(it - blk.partner.begin())];
+}
+
+std::size_t NeighborList::n_pairs() const {
+  std::size_t n = 0;
+  for (const auto& b : blocks_)
+    n += b.partner.size();
+  return n;
 }
 
 double NeighborList::max_displacement_squared(const ParticleSystem& p) const {
@@ -191,62 +203,80 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
     }
   };
 
-  std::vector<std::uint32_t> new_start(n + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t count = 0;
-    visit(i, [&](std::uint32_t, std::uint8_t) { ++count; });
-    new_start[i + 1] = count;
+  // Blocks are rebuilt one at a time per thread: each new block is filled, takes over the
+  // histories of the old block and then replaces it.
+  // Small systems get smaller blocks so that every thread has some (the block size is fixed
+  // between builds while n is: histories are carried over block by block).
+  if (!built_ || built_n_ != n) {
+    const std::size_t per_thread =
+        (n + 8 * omp_get_max_threads() - 1) / (8 * static_cast<std::size_t>(omp_get_max_threads()));
+    block_used_ = static_cast<std::uint32_t>(
+        std::max<std::size_t>(64, std::min<std::size_t>(block_size_, per_thread)));
+    if (built_ && !blocks_.empty() && blocks_[0].end - blocks_[0].begin != block_used_) {
+      // Re-blocking: keep the histories by building against a single old block view.
+      block_used_ = blocks_[0].end - blocks_[0].begin;
+    }
   }
-  for (std::size_t i = 0; i < n; ++i)
-    new_start[i + 1] += new_start[i];
-  const std::size_t n_new = new_start[n];
-  std::vector<std::uint32_t> new_partner(n_new);
-  std::vector<std::uint8_t> new_shift(n_new);
-  const bool have_old = start_.size() == n + 1;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t k = new_start[i];
-    visit(i, [&](std::uint32_t j, std::uint8_t s) {
-      // Insertion keeps the segment sorted by partner.
-      std::uint32_t m = k++;
-      while (m > new_start[i] && new_partner[m - 1] > j) {
-        new_partner[m] = new_partner[m - 1];
-        new_shift[m] = new_shift[m - 1];
-        --m;
-      }
-      new_partner[m] = j;
-      new_shift[m] = s;
-    });
-  }
-  // The cell list is rebuilt from scratch next time: release it before the histories are
-  // copied, which is when the old and the new list coexist.
-  std::vector<std::uint32_t>().swap(cell_members_);
-  std::vector<std::uint32_t>().swap(cell_of_);
-  std::vector<Vec3> new_shear(n_new);
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    // Carry histories over by merging the sorted old and new segments.
-    std::uint32_t a = new_start[i];
-    const std::uint32_t a_end = new_start[i + 1];
-    if (have_old) {
-      for (std::uint32_t b = start_[i]; b < start_[i + 1] && a < a_end;) {
-        if (partner_[b] < new_partner[a]) {
-          ++b;
-        } else if (partner_[b] > new_partner[a]) {
-          new_shear[a++] = Vec3{};
-        } else {
-          new_shear[a++] = shear_[b++];
+  const std::size_t n_blocks = (n + block_used_ - 1) / block_used_;
+  std::vector<NeighborBlock> old_blocks;
+  old_blocks.swap(blocks_);
+  blocks_.resize(n_blocks);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::size_t b = 0; b < n_blocks; ++b) {
+    NeighborBlock nb;
+    nb.begin = static_cast<std::uint32_t>(b * block_used_);
+    nb.end = static_cast<std::uint32_t>(std::min(n, (b + 1) * block_used_));
+    const std::uint32_t m_local = nb.end - nb.begin;
+    nb.start.assign(m_local + 1, 0);
+    for (std::uint32_t i = nb.begin; i < nb.end; ++i) {
+      std::uint32_t count = 0;
+      visit(i, [&](std::uint32_t, std::uint8_t) { ++count; });
+      nb.start[i - nb.begin + 1] = nb.start[i - nb.begin] + count;
+    }
+    const std::uint32_t n_new = nb.start[m_local];
+    nb.partner.resize(n_new);
+    nb.shift.resize(n_new);
+    for (std::uint32_t i = nb.begin; i < nb.end; ++i) {
+      const std::uint32_t first = nb.start[i - nb.begin];
+      std::uint32_t k = first;
+      visit(i, [&](std::uint32_t j, std::uint8_t s) {
+        // Insertion keeps the segment sorted by partner.
+        std::uint32_t m = k++;
+        while (m > first && nb.partner[m - 1] > j) {
+          nb.partner[m] = nb.partner[m - 1];
+          nb.shift[m] = nb.shift[m - 1];
+          --m;
+        }
+        nb.partner[m] = j;
+        nb.shift[m] = s;
+      });
+    }
+    nb.shear.assign(n_new, Vec3{});
+    if (b < old_blocks.size()) {
+      NeighborBlock& ob = old_blocks[b];
+      // Carry histories over by merging the sorted old and new segments.
+      for (std::uint32_t i = nb.begin; i < nb.end && i < ob.end; ++i) {
+        std::uint32_t a = nb.start[i - nb.begin];
+        const std::uint32_t a_end = nb.start[i - nb.begin + 1];
+        for (std::uint32_t o = ob.start[i - ob.begin];
+             o < ob.start[i - ob.begin + 1] && a < a_end;) {
+          if (ob.partner[o] < nb.partner[a]) {
+            ++o;
+          } else if (ob.partner[o] > nb.partner[a]) {
+            ++a;
+          } else {
+            nb.shear[a++] = ob.shear[o++];
+          }
         }
       }
+      ob = NeighborBlock{};  // release the old copy of this block now
     }
-    for (; a < a_end; ++a)
-      new_shear[a] = Vec3{};
+    blocks_[b] = std::move(nb);
   }
-  start_.swap(new_start);
-  partner_.swap(new_partner);
-  shift_.swap(new_shift);
-  shear_.swap(new_shear);
+  std::vector<std::uint32_t>().swap(cell_members_);
+  std::vector<std::uint32_t>().swap(cell_of_);
+  built_n_ = n;
+  built_ = true;
   origin_ = domain.lower();
   x0_.resize(n);
   y0_.resize(n);

@@ -14,6 +14,17 @@
 
 namespace sandbridge::dem {
 
+/// The pairs of the particles begin..end-1, in CSR layout: pairs of particle i are
+/// start[i - begin] .. start[i - begin + 1] - 1. The list is stored in blocks of particles so
+/// that a rebuild holds the old and the new copy of one block at a time, not of the whole list.
+struct NeighborBlock {
+  std::uint32_t begin = 0, end = 0;
+  std::vector<std::uint32_t> start;
+  std::vector<std::uint32_t> partner;
+  std::vector<std::uint8_t> shift;
+  std::vector<Vec3> shear;
+};
+
 class NeighborList {
  public:
   static void declare_parameters(ParameterSchema& schema);
@@ -22,6 +33,9 @@ class NeighborList {
   /// Skin as a fraction of the largest particle diameter (1).
   void set_skin_fraction(double f);
   double skin() const { return skin_; }
+  /// Largest number of particles per block (2048 by default); small systems use smaller blocks
+  /// (at least 64) so that each thread gets several.
+  void set_block_size(std::uint32_t n) { block_size_ = n > 0 ? n : 1; }
 
   /// Wraps periodic coordinates into the box and rebuilds the list, keeping the histories of
   /// pairs that stay in it. Throws InputError when a periodic box is shorter than three cutoffs.
@@ -29,32 +43,37 @@ class NeighborList {
   /// Whether a particle moved more than half the skin since the last build.
   bool needs_rebuild(const ParticleSystem& particles) const;
   double max_displacement_squared(const ParticleSystem& particles) const;
+  bool built_for(std::size_t n_particles) const { return built_n_ == n_particles && built_; }
 
-  std::size_t n_pairs() const { return partner_.size(); }
+  std::size_t n_pairs() const;
   std::size_t n_builds() const { return n_builds_; }
-  // CSR layout: pairs of particle i are start()[i] .. start()[i+1]-1.
-  const std::vector<std::uint32_t>& start() const { return start_; }
-  const std::vector<std::uint32_t>& partner() const { return partner_; }
-  const std::vector<std::uint8_t>& shift() const { return shift_; }
-  std::vector<Vec3>& shear() { return shear_; }
-  const std::vector<Vec3>& shear() const { return shear_; }
-  /// Index of the pair (i, j) in the list, or -1.
-  long find(std::uint32_t i, std::uint32_t j) const;
-  /// Reference positions of the last build (for the displacement criterion).
-  const std::vector<float>& reference_x() const { return x0_; }
+  const std::vector<NeighborBlock>& blocks() const { return blocks_; }
+  std::vector<NeighborBlock>& blocks() { return blocks_; }
+  /// The tangential history of pair (i, j), or nullptr when the pair is not in the list.
+  const Vec3* find(std::uint32_t i, std::uint32_t j) const;
+  /// Visits every pair: f(i, j, shift_index, shear_history).
+  template <class F>
+  void for_each_pair(F&& f) const {
+    for (const NeighborBlock& b : blocks_)
+      for (std::uint32_t i = b.begin; i < b.end; ++i)
+        for (std::uint32_t k = b.start[i - b.begin]; k < b.start[i - b.begin + 1]; ++k)
+          f(i, b.partner[k], b.shift[k], b.shear[k]);
+  }
 
  private:
   double skin_fraction_ = 0.1;
   double skin_ = 0.0;
+  std::uint32_t block_size_ = 2048;
+  std::uint32_t block_used_ = 0;  // block size of the current list
   std::size_t n_builds_ = 0;
-  std::vector<std::uint32_t> start_, partner_;
-  std::vector<std::uint8_t> shift_;
-  std::vector<Vec3> shear_;
+  std::size_t built_n_ = 0;
+  bool built_ = false;
+  std::vector<NeighborBlock> blocks_;
   // Positions at the last build, relative to the box corner, in single precision: the criterion
   // needs them to a small fraction of the skin only.
   std::vector<float> x0_, y0_, z0_;
   Vec3 origin_;
-  // Cell list scratch, kept between builds to avoid reallocation.
+  // Cell list scratch of a build.
   std::vector<std::uint32_t> cell_start_, cell_members_, cell_of_;
 };
 

@@ -71,6 +71,7 @@ TEST(Threads, OneAndTwoThreadsAgreeWithinRoundOff) {
 TEST(NeighborList, MatchesBruteForceInPeriodicBox) {
   Simulation sim;
   lattice(sim, 8, 3);
+  sim.neighbors().set_block_size(100);  // several blocks
   sim.setup();
   sim.step(200);  // particles have moved, the list has been rebuilt at least once or not
   sim.neighbors().build(sim.particles(), sim.domain());
@@ -83,10 +84,9 @@ TEST(NeighborList, MatchesBruteForceInPeriodicBox) {
       if (norm(d) < p.radius[i] + p.radius[j] + cut)
         brute.insert({i, j});
     }
-  const auto& nl = sim.neighbors();
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t k = nl.start()[i]; k < nl.start()[i + 1]; ++k)
-      listed.insert({i, nl.partner()[k]});
+  sim.neighbors().for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t, const Vec3&) {
+    listed.insert({i, j});
+  });
   EXPECT_EQ(brute, listed);
   EXPECT_GT(sim.statistics().n_contacts, p.size());  // overlapping lattice: many contacts
 }
@@ -94,21 +94,23 @@ TEST(NeighborList, MatchesBruteForceInPeriodicBox) {
 TEST(NeighborList, HistoryCarriesOverARebuild) {
   Simulation sim;
   lattice(sim, 6, 5);
+  sim.neighbors().set_block_size(50);  // several blocks
   sim.setup();
   sim.step(50);
-  const auto before = sim.neighbors().shear();
+  std::vector<Vec3> before;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-  const auto& nl = sim.neighbors();
-  for (std::uint32_t i = 0; i < sim.particles().size(); ++i)
-    for (std::uint32_t k = nl.start()[i]; k < nl.start()[i + 1]; ++k)
-      pairs.push_back({i, nl.partner()[k]});
+  sim.neighbors().for_each_pair(
+      [&](std::uint32_t i, std::uint32_t j, std::uint8_t, const Vec3& shear) {
+        pairs.push_back({i, j});
+        before.push_back(shear);
+      });
   sim.neighbors().set_skin_fraction(0.2);  // a different list
   sim.neighbors().build(sim.particles(), sim.domain());
   std::size_t nonzero = 0;
   for (std::size_t m = 0; m < pairs.size(); ++m) {
-    const long k = sim.neighbors().find(pairs[m].first, pairs[m].second);
-    ASSERT_GE(k, 0);
-    EXPECT_EQ(norm(sim.neighbors().shear()[static_cast<std::size_t>(k)] - before[m]), 0.0);
+    const Vec3* h = sim.neighbors().find(pairs[m].first, pairs[m].second);
+    ASSERT_NE(h, nullptr);
+    EXPECT_EQ(norm(*h - before[m]), 0.0);
     if (norm(before[m]) > 0.0)
       ++nonzero;
   }
