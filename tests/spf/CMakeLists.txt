@@ -1,0 +1,1 @@
+# SPF tests (link sandbridge_spf).
