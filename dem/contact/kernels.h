@@ -68,13 +68,23 @@ struct ContactCoefficients {
 /// Rotates the tangential history into the current contact plane, keeping its length
 /// (the spring turns with the contact instead of shrinking).
 inline void rotate_shear_history(const Vec3& n, Vec3& shear) {
-  const double before = norm2(shear);
-  if (before == 0.0)
+  const double q = dot(shear, n);
+  if (q == 0.0)
     return;
-  shear -= dot(shear, n) * n;
-  const double after = norm2(shear);
-  if (after > 0.0)
-    shear = std::sqrt(before / after) * shear;
+  const double before = norm2(shear);
+  shear -= q * n;
+  // Length kept: scale sqrt(b / a) = 1 / sqrt(1 - eps), eps = q^2 / b. The contact plane turns
+  // by a tiny angle per step (eps ~ 1e-12 is typical); below 1e-4 the series
+  // 1 + eps/2 + 3 eps^2/8 is accurate to 1e-12 and eps is needed to single precision only.
+  const float eps = static_cast<float>(q * q) / static_cast<float>(before);
+  if (eps < 1.0e-4f) {
+    const double e = static_cast<double>(eps);
+    shear = (1.0 + e * (0.5 + 0.375 * e)) * shear;
+  } else {
+    const double after = norm2(shear);
+    if (after > 0.0)
+      shear = std::sqrt(before / after) * shear;
+  }
 }
 
 /// Elastic normal force magnitude of the linear law, F = k U (thesis Eq. 3.2).
@@ -147,7 +157,10 @@ inline ContactCoefficients linear_pair_coefficients(double ki, double kj, double
   c.kn = ki * kj * msum * inv;
   c.ks = ks_over_kn * c.kn;
   const double m_eff = mi * mj * ksum * inv;
-  c.cn = 2.0 * zeta * std::sqrt(m_eff * c.kn);
+  // The dashpot coefficient in single precision (relative 6e-8): a shorter latency in the
+  // contact loop for no visible change of the restitution.
+  c.cn = zeta > 0.0 ? 2.0 * zeta * static_cast<double>(std::sqrt(static_cast<float>(m_eff * c.kn)))
+                    : 0.0;
   c.cs = c.cn * sqrt_ratio;
   c.friction = friction;
   return c;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/core/staggered_allocator.h"
 #include "dem/core/vec3.h"
 
 namespace sandbridge::dem {
@@ -15,6 +16,10 @@ enum ParticleFlag : std::uint8_t {
   flag_removed = 2,  ///< taken out of the model (produced sand, drilled hole); no forces
   flag_band = 4,     ///< lies in the DEM/FEM overlap band
 };
+
+/// One per-particle array; see StaggeredAllocator for why the starts are staggered.
+template <class T>
+using ParticleArray = std::vector<T, StaggeredAllocator<T>>;
 
 /// Spheres. Arrays are indexed by the current index, which may change on reordering; `id` is the
 /// stable identity that survives it.
@@ -46,20 +51,20 @@ class ParticleSystem {
   double total_mass() const;
 
   // Kinematics (m, m/s, rad/s).
-  std::vector<double> x, y, z;
-  std::vector<double> vx, vy, vz;
-  std::vector<double> wx, wy, wz;
+  ParticleArray<double> x, y, z;
+  ParticleArray<double> vx, vy, vz;
+  ParticleArray<double> wx, wy, wz;
   // Resultant force (N) and torque (N m) of the current step.
-  std::vector<double> fx, fy, fz;
-  std::vector<double> tx, ty, tz;
+  ParticleArray<double> fx, fy, fz;
+  ParticleArray<double> tx, ty, tz;
   // External forces (N), empty until enable_external_force().
-  std::vector<double> efx, efy, efz;
+  ParticleArray<double> efx, efy, efz;
   // Properties.
-  std::vector<double> radius;       ///< m
-  std::vector<double> mass;         ///< kg
-  std::vector<double> inv_mass;     ///< 1/kg
-  std::vector<double> inv_inertia;  ///< 1/(kg m^2), solid sphere I = 2/5 m R^2
-  std::vector<double> stiffness;    ///< per-particle normal stiffness k (N/m), Eq. 4.31
+  ParticleArray<double> radius;       ///< m
+  ParticleArray<double> mass;         ///< kg
+  ParticleArray<double> inv_mass;     ///< 1/kg
+  ParticleArray<double> inv_inertia;  ///< 1/(kg m^2), solid sphere I = 2/5 m R^2
+  ParticleArray<double> stiffness;    ///< per-particle normal stiffness k (N/m), Eq. 4.31
   std::vector<std::uint8_t> material;
   std::vector<std::uint8_t> flags;
   std::vector<std::uint32_t> id;

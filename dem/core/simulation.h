@@ -96,7 +96,8 @@ class Simulation {
   /// Critical time step (s), thesis Eq. 3.21 as PFC: linear law min sqrt(m / k_sum) over
   /// particles, k_sum the stiffness of the contacts, walls and bonds acting now (the particle's
   /// own k when it touches nothing), and sqrt(I / (kn_bar I_bond)) for bond bending;
-  /// Hertz-Mindlin the Rayleigh time step. The automatic time step is recomputed at every neighbour-list rebuild.
+  /// Hertz-Mindlin the Rayleigh time step. The automatic time step is recomputed at every
+  /// neighbour-list rebuild.
   double critical_time_step() const;
   /// Builds the neighbour list and fixes the time step; throws InputError when the user's time
   /// step exceeds the critical one. Call after adding particles and walls, before step().
@@ -157,7 +158,7 @@ class Simulation {
   EnergyBudget energy_;
   double zeta_ = 0.0;  // damping ratio from the restitution
   // Extra force/torque buffers for threads 1..T-1, six arrays of N each.
-  std::vector<std::vector<double>> buffers_;
+  std::vector<ParticleArray<double>> buffers_;
   // Per-thread partial sums (energy terms, counters), summed in thread order.
   struct alignas(64) ThreadSums {
     double strain = 0.0, damping = 0.0, friction = 0.0, local = 0.0, external = 0.0, kinetic = 0.0;

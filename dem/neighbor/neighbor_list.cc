@@ -87,7 +87,7 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
   for (int a = 0; a < 3; ++a) {
     if (!domain.periodic(a))
       continue;
-    std::vector<double>& c = a == 0 ? p.x : a == 1 ? p.y : p.z;
+    ParticleArray<double>& c = a == 0 ? p.x : a == 1 ? p.y : p.z;
     const double l0 = a == 0 ? lo.x : a == 1 ? lo.y : lo.z;
     const double L = domain.length(a);
     for (std::size_t i = 0; i < n; ++i)
@@ -97,7 +97,7 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
   // Cell grid: periodic axes span the box, others the particles' bounding box.
   double origin[3], cell[3];
   int nc[3];
-  const std::vector<double>* coord[3] = {&p.x, &p.y, &p.z};
+  const ParticleArray<double>* coord[3] = {&p.x, &p.y, &p.z};
   const double n_cap = std::cbrt(2.0 * static_cast<double>(n) + 27.0);
   for (int a = 0; a < 3; ++a) {
     if (domain.periodic(a)) {

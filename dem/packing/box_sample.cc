@@ -11,6 +11,65 @@
 
 namespace sandbridge::dem {
 
+void BoxConsolidationParameters::declare_parameters(ParameterSchema& s) {
+  s.enter_subsection("Sample");
+  s.declare_real("box size", 9e-3, 1e-6, 100.0, "m", "Side of the initial cubic box.");
+  s.declare_integer("number of particles", 500, 1, 100000000, "Spheres placed in the box.");
+  s.declare_real("radius min", 0.4e-3, 1e-9, 1.0, "m", "Smallest sphere radius (uniform).");
+  s.declare_real("radius max", 0.5e-3, 1e-9, 1.0, "m", "Largest sphere radius (uniform).");
+  s.declare_real("density", 2650.0, 1.0, 1e5, "kg/m^3", "Grain density.");
+  s.declare_integer("seed", 1, 0, 2147483647, "Seed of the random placement.");
+  s.leave_subsection();
+  s.enter_subsection("Walls");
+  s.declare_real("stiffness", 1.0e6, 0.0, 1.0e15, "N/m",
+                 "Wall normal stiffness, in series with the particle's (Eq. 4.9); 0 is rigid.");
+  s.declare_real("friction", 0.0, 0.0, 10.0, "1", "Wall friction coefficient.");
+  s.declare_real("servo max velocity", 0.2, 0.0, 1.0e3, "m/s",
+                 "Largest speed the servo may give a wall.");
+  s.leave_subsection();
+  s.enter_subsection("Consolidation");
+  s.declare_real("target stress x", 2.0e5, 0.0, 1.0e10, "Pa", "Target stress on the x walls.");
+  s.declare_real("target stress y", 2.0e5, 0.0, 1.0e10, "Pa", "Target stress on the y walls.");
+  s.declare_real("target stress z", 2.0e5, 0.0, 1.0e10, "Pa", "Target stress on the z walls.");
+  s.declare_real("stress tolerance", 0.01, 0.0, 1.0, "1",
+                 "Relative distance of every wall stress from its target at convergence.");
+  s.declare_real("unbalanced force tolerance", 0.01, 0.0, 1.0, "1",
+                 "Mean unbalanced force over mean contact force at convergence (1 % as the "
+                 "thesis).");
+  s.declare_integer("max steps", 200000, 1, 1000000000, "Steps allowed to converge.");
+  s.leave_subsection();
+}
+
+void BoxConsolidationParameters::parse_parameters(const ParameterValues& v_in) {
+  ParameterValues v = v_in;
+  v.enter_subsection("Sample");
+  const double l = v.get_real("box size");
+  sample.lower = {0, 0, 0};
+  sample.upper = {l, l, l};
+  sample.n_particles = static_cast<std::size_t>(v.get_integer("number of particles"));
+  sample.radius_min = v.get_real("radius min");
+  sample.radius_max = v.get_real("radius max");
+  sample.density = v.get_real("density");
+  sample.seed = static_cast<std::uint64_t>(v.get_integer("seed"));
+  if (!(sample.radius_max >= sample.radius_min))
+    throw InputError("Sample/radius max", std::to_string(sample.radius_max),
+                     ">= Sample/radius min");
+  if (!(2.0 * sample.radius_max < l))
+    throw InputError("Sample/box size", std::to_string(l), "larger than the largest diameter");
+  v.leave_subsection();
+  v.enter_subsection("Walls");
+  wall_stiffness = v.get_real("stiffness");
+  wall_friction = v.get_real("friction");
+  servo_max_velocity = v.get_real("servo max velocity");
+  v.leave_subsection();
+  v.enter_subsection("Consolidation");
+  target_stress = {v.get_real("target stress x"), v.get_real("target stress y"),
+                   v.get_real("target stress z")};
+  stress_tolerance = v.get_real("stress tolerance");
+  unbalanced_force_tolerance = v.get_real("unbalanced force tolerance");
+  max_steps = v.get_integer("max steps");
+}
+
 void add_random_spheres_in_box(Simulation& sim, const BoxSampleRequest& q) {
   if (!(q.radius_min > 0.0 && q.radius_max >= q.radius_min))
     throw InputError("radius range",

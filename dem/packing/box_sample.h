@@ -6,6 +6,7 @@
 #include <array>
 #include <cstdint>
 
+#include "dem/core/parameters.h"
 #include "dem/core/vec3.h"
 
 namespace sandbridge::dem {
@@ -18,6 +19,21 @@ struct BoxSampleRequest {
   double radius_min = 0.5e-3, radius_max = 0.5e-3;  ///< m, uniform distribution
   double density = 2650.0;                          ///< kg/m^3
   std::uint64_t seed = 1;
+};
+
+/// Parameters of a servo-consolidated box sample (the dem-box-consolidation scene).
+struct BoxConsolidationParameters {
+  static void declare_parameters(ParameterSchema& schema);
+  void parse_parameters(const ParameterValues& values);
+
+  BoxSampleRequest sample;
+  double wall_stiffness = 1.0e6;  ///< N/m
+  double wall_friction = 0.0;
+  double servo_max_velocity = 0.2;  ///< m/s
+  Vec3 target_stress{2.0e5, 2.0e5, 2.0e5};  ///< Pa
+  double stress_tolerance = 0.01;
+  double unbalanced_force_tolerance = 0.01;
+  long max_steps = 200000;
 };
 
 /// Adds n non-overlapping spheres inside the box; throws InputError naming the fraction reached
