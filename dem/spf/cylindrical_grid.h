@@ -35,7 +35,7 @@ struct GridParameters {
   int n_r = 9;                  ///< blocks along r (section 3.3.2: 9 x 18 x 2)
   int n_theta = 18;
   int n_z = 2;
-  RadialSpacing spacing = RadialSpacing::uniform;
+  RadialSpacing spacing = RadialSpacing::geometric;  ///< exact nodal log profile
 };
 
 /// Where a point falls: the block and the local coordinates (0..1 inside, outside when the point

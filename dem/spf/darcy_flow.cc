@@ -1,0 +1,356 @@
+#include "dem/spf/darcy_flow.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+namespace sandbridge::spf {
+
+namespace {
+
+std::string number(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+constexpr double kDarcy = 9.869233e-13;  // m^2
+
+}  // namespace
+
+void FlowParameters::declare_parameters(dem::ParameterSchema& s) {
+  s.enter_subsection("SPF");
+  s.enter_subsection("Darcy flow");
+  s.declare_real("viscosity", 1.0e-3, 0.0, 1.0e3, "Pa s", "Fluid dynamic viscosity mu.");
+  s.declare_real("fluid compressibility", 4.5e-10, 0.0, 1.0, "1/Pa",
+                 "Fluid compressibility C_f of Eq. 3.9.");
+  s.declare_real("permeability", 0.6 * kDarcy, 0.0, 1.0, "m^2",
+                 "Initial permeability k_0 of every block (Table 3.1: 0.6 D).");
+  s.declare_real("porosity", 0.25, 0.0, 1.0, "1", "Initial porosity phi_0 of every block.");
+  s.declare_real("well pressure", 0.0, -1.0e9, 1.0e9, "Pa", "Fluid pressure P_i on the well.");
+  s.declare_real("outer pressure", 1.0e6, -1.0e9, 1.0e9, "Pa",
+                 "Fluid pressure P_0 on the outer radius.");
+  s.leave_subsection();
+  s.leave_subsection();
+}
+
+void FlowParameters::parse_parameters(const dem::ParameterValues& v_in) {
+  dem::ParameterValues v = v_in;
+  v.enter_subsection("SPF");
+  v.enter_subsection("Darcy flow");
+  viscosity = v.get_real("viscosity");
+  compressibility = v.get_real("fluid compressibility");
+  permeability = v.get_real("permeability");
+  porosity = v.get_real("porosity");
+  well_pressure = v.get_real("well pressure");
+  outer_pressure = v.get_real("outer pressure");
+  check();
+}
+
+void FlowParameters::check() const {
+  const std::string sec = "SPF/Darcy flow/";
+  if (!(viscosity > 0.0))
+    throw dem::InputError(sec + "viscosity", number(viscosity), "> 0 Pa s");
+  if (!(compressibility > 0.0))
+    throw dem::InputError(sec + "fluid compressibility", number(compressibility), "> 0 1/Pa");
+  if (!(permeability > 0.0))
+    throw dem::InputError(sec + "permeability", number(permeability), "> 0 m^2");
+  if (!(porosity > 0.0 && porosity <= 1.0))
+    throw dem::InputError(sec + "porosity", number(porosity), "0 < phi <= 1");
+}
+
+DarcyFlow::DarcyFlow(const GridParameters& grid, const FlowParameters& flow)
+    : grid_(grid), f_(flow) {
+  f_.check();
+  const std::size_t nb = grid_.n_blocks(), nn = grid_.n_nodes();
+  k_.assign(nb, f_.permeability);
+  phi_.assign(nb, f_.porosity);
+  phi_rate_.assign(nb, 0.0);
+  p_.assign(nn, f_.outer_pressure);
+  p_old_ = p_;
+  node_out_.assign(nn, 0.0);
+  well_pressure_ = f_.well_pressure;
+  outer_constant_ = f_.outer_pressure;
+
+  // Octant volumes: the block cut at r_m = (r1 + r2)/2, theta_m, z_m; corner order of Eq. 3.13.
+  octant_volume_.resize(8 * nb);
+  node_volume_.assign(nn, 0.0);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto [i, j, k] = grid_.block_ijk(b);
+    const double r1 = grid_.r(i), r2 = grid_.r(i + 1), rm = 0.5 * (r1 + r2);
+    const double inner = 0.5 * (rm * rm - r1 * r1), outer = 0.5 * (r2 * r2 - rm * rm);
+    const double q = 0.25 * grid_.d_theta() * grid_.dz();
+    const auto nodes = grid_.block_nodes(i, j, k);
+    for (int a = 0; a < 8; ++a) {
+      const bool at_r2 = (a % 4 == 1 || a % 4 == 2);
+      octant_volume_[8 * b + a] = (at_r2 ? outer : inner) * q;
+      node_volume_[nodes[a]] += octant_volume_[8 * b + a];
+    }
+  }
+
+  unknown_.assign(nn, -1);
+  for (std::size_t n = 0; n < nn; ++n) {
+    const std::size_t i = grid_.node_ijk(n)[0];
+    if (i != 0 && i != grid_.n_r()) {
+      unknown_[n] = static_cast<long>(free_nodes_.size());
+      free_nodes_.push_back(n);
+    }
+  }
+  apply_boundary_values();
+}
+
+void DarcyFlow::set_permeability(std::vector<double> k) {
+  if (k.size() != grid_.n_blocks())
+    throw std::invalid_argument("DarcyFlow::set_permeability: one value per block expected");
+  for (std::size_t b = 0; b < k.size(); ++b)
+    if (!(k[b] > 0.0))
+      throw dem::InputError("SPF permeability of block " + std::to_string(b), number(k[b]),
+                            "> 0 m^2");
+  k_ = std::move(k);
+  assembled_ = false;
+  factorised_ = false;
+}
+
+void DarcyFlow::set_porosity(std::vector<double> phi) {
+  if (phi.size() != grid_.n_blocks())
+    throw std::invalid_argument("DarcyFlow::set_porosity: one value per block expected");
+  for (std::size_t b = 0; b < phi.size(); ++b)
+    if (!(phi[b] > 0.0 && phi[b] <= 1.0))
+      throw dem::InputError("SPF porosity of block " + std::to_string(b), number(phi[b]),
+                            "0 < phi <= 1");
+  phi_ = std::move(phi);
+  assembled_ = false;
+  factorised_ = false;
+}
+
+void DarcyFlow::set_porosity_rate(std::vector<double> rate) {
+  if (rate.size() != grid_.n_blocks())
+    throw std::invalid_argument("DarcyFlow::set_porosity_rate: one value per block expected");
+  phi_rate_ = std::move(rate);
+}
+
+void DarcyFlow::set_well_pressure(double p) {
+  well_pressure_ = p;
+}
+
+void DarcyFlow::set_outer_pressure(double p) {
+  outer_mode_ = OuterMode::constant;
+  outer_constant_ = p;
+}
+
+void DarcyFlow::set_outer_pressure(std::vector<double> p) {
+  if (p.size() != grid_.n_theta() * (grid_.n_z() + 1))
+    throw std::invalid_argument("DarcyFlow::set_outer_pressure: n_theta (n_z + 1) values expected");
+  outer_mode_ = OuterMode::field;
+  outer_field_ = std::move(p);
+}
+
+void DarcyFlow::set_outer_pressure_schedule(std::vector<std::pair<double, double>> schedule) {
+  if (schedule.empty())
+    throw dem::InputError("SPF outer pressure schedule", "(empty)", "at least one (t, P) point");
+  for (std::size_t s = 1; s < schedule.size(); ++s)
+    if (!(schedule[s].first > schedule[s - 1].first))
+      throw dem::InputError("SPF outer pressure schedule time", number(schedule[s].first),
+                            "times increasing strictly (previous " +
+                                number(schedule[s - 1].first) + " s)");
+  outer_mode_ = OuterMode::schedule;
+  outer_schedule_ = std::move(schedule);
+}
+
+void DarcyFlow::set_uniform_pressure(double p) {
+  p_.assign(grid_.n_nodes(), p);
+}
+
+void DarcyFlow::set_pressure(std::vector<double> p) {
+  if (p.size() != grid_.n_nodes())
+    throw std::invalid_argument("DarcyFlow::set_pressure: one value per node expected");
+  p_ = std::move(p);
+}
+
+double DarcyFlow::outer_pressure_at(std::size_t n) const {
+  switch (outer_mode_) {
+    case OuterMode::field: {
+      const auto ijk = grid_.node_ijk(n);
+      return outer_field_[ijk[2] * grid_.n_theta() + ijk[1]];
+    }
+    case OuterMode::schedule: {
+      const auto& s = outer_schedule_;
+      if (time_ <= s.front().first)
+        return s.front().second;
+      if (time_ >= s.back().first)
+        return s.back().second;
+      std::size_t m = 1;
+      while (s[m].first < time_)
+        ++m;
+      const double w = (time_ - s[m - 1].first) / (s[m].first - s[m - 1].first);
+      return (1.0 - w) * s[m - 1].second + w * s[m].second;
+    }
+    case OuterMode::constant:
+      break;
+  }
+  return outer_constant_;
+}
+
+void DarcyFlow::apply_boundary_values() {
+  const std::size_t nr = grid_.n_r();
+  for (std::size_t k = 0; k <= grid_.n_z(); ++k)
+    for (std::size_t j = 0; j < grid_.n_theta(); ++j) {
+      p_[grid_.node(0, j, k)] = well_pressure_;
+      const std::size_t n = grid_.node(nr, j, k);
+      p_[n] = outer_pressure_at(n);
+    }
+}
+
+void DarcyFlow::assemble() {
+  // Two-point transmissibilities through the mid-plane faces of each block (Eq. A.3-A.4 in r,
+  // theta and z; the theta face integrates the 1/r of Eq. 3.8 exactly) and storage phi C_f V.
+  const std::size_t nb = grid_.n_blocks();
+  edges_.clear();
+  edges_.reserve(12 * nb);
+  storage_.assign(grid_.n_nodes(), 0.0);
+  const double dt = grid_.d_theta(), dz = grid_.dz();
+  for (std::size_t b = 0; b < nb; ++b) {
+    const auto [i, j, k] = grid_.block_ijk(b);
+    const auto nd = grid_.block_nodes(i, j, k);
+    const double m = k_[b] / f_.viscosity;
+    const double r1 = grid_.r(i), r2 = grid_.r(i + 1), rm = 0.5 * (r1 + r2);
+    // Radial edges N1-N2, N4-N3, N5-N6, N8-N7: face r = r_m, dtheta/2 x dz/2.
+    const double tr = m * rm * 0.5 * dt * 0.5 * dz / (r2 - r1);
+    edges_.push_back({nd[0], nd[1], tr});
+    edges_.push_back({nd[3], nd[2], tr});
+    edges_.push_back({nd[4], nd[5], tr});
+    edges_.push_back({nd[7], nd[6], tr});
+    // Tangential edges N1-N4, N2-N3, N5-N8, N6-N7: face theta = theta_m, flux (k/mu)(1/r)dP/dtheta.
+    const double tt_in = m * std::log(rm / r1) * 0.5 * dz / dt;
+    const double tt_out = m * std::log(r2 / rm) * 0.5 * dz / dt;
+    edges_.push_back({nd[0], nd[3], tt_in});
+    edges_.push_back({nd[1], nd[2], tt_out});
+    edges_.push_back({nd[4], nd[7], tt_in});
+    edges_.push_back({nd[5], nd[6], tt_out});
+    // Vertical edges N1-N5, N2-N6, N3-N7, N4-N8: face z = z_m.
+    const double tz_in = m * 0.5 * (rm * rm - r1 * r1) * 0.5 * dt / dz;
+    const double tz_out = m * 0.5 * (r2 * r2 - rm * rm) * 0.5 * dt / dz;
+    edges_.push_back({nd[0], nd[4], tz_in});
+    edges_.push_back({nd[1], nd[5], tz_out});
+    edges_.push_back({nd[2], nd[6], tz_out});
+    edges_.push_back({nd[3], nd[7], tz_in});
+    for (int a = 0; a < 8; ++a)
+      storage_[nd[a]] += phi_[b] * f_.compressibility * octant_volume_[8 * b + a];
+  }
+  assembled_ = true;
+}
+
+void DarcyFlow::factorise(double inv_dt) {
+  const std::size_t nf = free_nodes_.size();
+  std::vector<Eigen::Triplet<double>> t;
+  t.reserve(4 * edges_.size() + nf);
+  for (std::size_t f = 0; f < nf; ++f)
+    t.emplace_back(f, f, storage_[free_nodes_[f]] * inv_dt);
+  for (const Edge& e : edges_) {
+    const long ua = unknown_[e.a], ub = unknown_[e.b];
+    if (ua >= 0)
+      t.emplace_back(ua, ua, e.t);
+    if (ub >= 0)
+      t.emplace_back(ub, ub, e.t);
+    if (ua >= 0 && ub >= 0) {
+      t.emplace_back(ua, ub, -e.t);
+      t.emplace_back(ub, ua, -e.t);
+    }
+  }
+  Eigen::SparseMatrix<double> a(static_cast<long>(nf), static_cast<long>(nf));
+  a.setFromTriplets(t.begin(), t.end());
+  solver_.compute(a);
+  if (solver_.info() != Eigen::Success)
+    throw std::runtime_error("DarcyFlow: factorisation of the flow matrix failed");
+  factorised_ = true;
+  factor_inv_dt_ = inv_dt;
+  ++n_factorisations_;
+}
+
+void DarcyFlow::solve(double inv_dt) {
+  if (!assembled_)
+    assemble();
+  const std::size_t nn = grid_.n_nodes();
+  // Porosity source per node: Q_n = sum over its octants of d(phi)/dt V (Eq. 3.10, right side).
+  std::vector<double> q(nn, 0.0);
+  for (std::size_t b = 0; b < grid_.n_blocks(); ++b) {
+    if (phi_rate_[b] == 0.0)
+      continue;
+    const auto [i, j, k] = grid_.block_ijk(b);
+    const auto nd = grid_.block_nodes(i, j, k);
+    for (int a = 0; a < 8; ++a)
+      q[nd[a]] += phi_rate_[b] * octant_volume_[8 * b + a];
+  }
+  const std::size_t nf = free_nodes_.size();
+  if (nf > 0) {
+    if (!factorised_ || factor_inv_dt_ != inv_dt)
+      factorise(inv_dt);
+    // Implicit Euler (Eq. A.4): (S/dt + K) P^{n+1} = S/dt P^n - Q + (Dirichlet terms).
+    Eigen::VectorXd rhs(static_cast<long>(nf));
+    for (std::size_t f = 0; f < nf; ++f) {
+      const std::size_t n = free_nodes_[f];
+      rhs[static_cast<long>(f)] = storage_[n] * inv_dt * p_old_[n] - q[n];
+    }
+    for (const Edge& e : edges_) {
+      const long ua = unknown_[e.a], ub = unknown_[e.b];
+      if (ua >= 0 && ub < 0)
+        rhs[ua] += e.t * p_[e.b];
+      else if (ub >= 0 && ua < 0)
+        rhs[ub] += e.t * p_[e.a];
+    }
+    const Eigen::VectorXd x = solver_.solve(rhs);
+    for (std::size_t f = 0; f < nf; ++f)
+      p_[free_nodes_[f]] = x[static_cast<long>(f)];
+  }
+  // Outflow through the prescribed nodes from their own balance: the inflow W_n that closes
+  // sum_m T (P_m - P_n) + W_n = S dP/dt + Q_n.
+  node_out_.assign(nn, 0.0);
+  for (std::size_t n = 0; n < nn; ++n)
+    if (unknown_[n] < 0)
+      node_out_[n] = -(storage_[n] * inv_dt * (p_[n] - p_old_[n]) + q[n]);
+  for (const Edge& e : edges_) {
+    const double flow_ab = e.t * (p_[e.a] - p_[e.b]);  // from a to b
+    if (unknown_[e.a] < 0)
+      node_out_[e.a] -= flow_ab;
+    if (unknown_[e.b] < 0)
+      node_out_[e.b] += flow_ab;
+  }
+  fluxes_ = BoundaryFluxes{};
+  storage_rate_ = 0.0;
+  for (std::size_t n = 0; n < nn; ++n) {
+    storage_rate_ += storage_[n] * inv_dt * (p_[n] - p_old_[n]);
+    const std::size_t i = grid_.node_ijk(n)[0];
+    if (i == 0)
+      fluxes_.well += node_out_[n];
+    else if (i == grid_.n_r())
+      fluxes_.outer += node_out_[n];
+  }
+  // The platens are closed (no-flow, dP/dz = 0 in Appendix A): nothing crosses them.
+  fluxes_.bottom = 0.0;
+  fluxes_.top = 0.0;
+}
+
+void DarcyFlow::solve_steady() {
+  p_old_ = p_;
+  apply_boundary_values();
+  solve(0.0);
+}
+
+void DarcyFlow::advance(double dt) {
+  if (!(dt > 0.0))
+    throw dem::InputError("SPF flow time step", number(dt), "> 0 s");
+  p_old_ = p_;
+  time_ += dt;
+  apply_boundary_values();
+  solve(1.0 / dt);
+}
+
+double DarcyFlow::porosity_source() const {
+  double s = 0.0;
+  for (std::size_t b = 0; b < grid_.n_blocks(); ++b)
+    s += phi_rate_[b] * grid_.block_volume(b);
+  return s;
+}
+
+}  // namespace sandbridge::spf
