@@ -3,6 +3,7 @@ add_library(sandbridge_fem
   parameters.cc
   biot_solver.cc
   material/linear_poroelastic.cc
+  material/mohr_coulomb.cc
   analytic/closed_forms.cc
 )
 target_include_directories(sandbridge_fem PUBLIC ${PROJECT_SOURCE_DIR})

@@ -25,11 +25,13 @@
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
 #include "fem/material/linear_poroelastic.h"
+#include "fem/material/mohr_coulomb.h"
 
 namespace sandbridge::fem {
 
@@ -209,9 +211,10 @@ struct StressState {
   double s[3][3];
 };
 
+/// tau = C : eps_p (Pa, tension positive, Voigt xx yy zz xy xz yz) is subtracted when given.
 template <int dim>
 StressState total_stress(const Tensor<2, dim>& grad_u, double p, const MaterialParameters& mat,
-                         const InitialState& init) {
+                         const InitialState& init, const Voigt* tau = nullptr) {
   const double lambda = mat.lame_lambda();
   const double shear = mat.shear_modulus();
   const double alpha = mat.biot_coefficient;
@@ -234,7 +237,56 @@ StressState total_stress(const Tensor<2, dim>& grad_u, double p, const MaterialP
       }
     }
   }
+  if (tau != nullptr) {
+    const int ij[6][2] = {{0, 0}, {1, 1}, {2, 2}, {0, 1}, {0, 2}, {1, 2}};
+    for (int k = 0; k < 6; ++k) {
+      st.s[ij[k][0]][ij[k][1]] -= (*tau)[k];
+      if (k >= 3) {
+        st.s[ij[k][1]][ij[k][0]] -= (*tau)[k];
+      }
+    }
+  }
   return st;
+}
+
+MohrCoulombProperties mohr_coulomb_properties(const MaterialParameters& mat) {
+  MohrCoulombProperties m;
+  m.bulk_modulus = mat.bulk_modulus();
+  m.shear_modulus = mat.shear_modulus();
+  m.cohesion = mat.cohesion;
+  m.friction_angle = mat.friction_angle * M_PI / 180.0;
+  m.dilation_angle = mat.dilation_angle * M_PI / 180.0;
+  return m;
+}
+
+/// Effective in-situ stress sigma_0 + alpha p0 I, tension positive.
+Voigt effective_in_situ(const MaterialParameters& mat, const InitialState& init) {
+  const double ap = mat.biot_coefficient * init.pore_pressure;
+  return {{-init.sigma_H + ap, -init.sigma_h + ap, -init.sigma_v + ap, 0.0, 0.0, 0.0}};
+}
+
+/// sigma_0' + C : eps for a 3D strain in Voigt order (tensor shear components).
+Voigt elastic_trial(const Voigt& s0_eff, const Voigt& eps, double lambda, double shear) {
+  const double tr = eps[0] + eps[1] + eps[2];
+  Voigt out;
+  for (int k = 0; k < 6; ++k) {
+    out[k] = s0_eff[k] + 2.0 * shear * eps[k] + (k < 3 ? lambda * tr : 0.0);
+  }
+  return out;
+}
+
+template <int dim>
+Voigt strain_voigt(const SymmetricTensor<2, dim>& e) {
+  Voigt v{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+  v[0] = e[0][0];
+  v[1] = e[1][1];
+  v[3] = e[0][1];
+  if (dim == 3) {
+    v[2] = e[dim - 1][dim - 1];
+    v[4] = e[0][dim - 1];
+    v[5] = e[1][dim - 1];
+  }
+  return v;
 }
 
 /// Compression-positive Voigt arrays (xx yy zz xy xz yz): total and effective (sigma - alpha p).
@@ -250,8 +302,9 @@ void to_voigt(const StressState& st, double p, double alpha, std::array<double, 
 template <int dim>
 class StressPostprocessor : public DataPostprocessor<dim> {
  public:
-  StressPostprocessor(const MaterialParameters& mat, const InitialState& init)
-      : mat_(mat), init_(init) {}
+  StressPostprocessor(const MaterialParameters& mat, const InitialState& init,
+                      const std::vector<Voigt>* cell_tau)
+      : mat_(mat), init_(init), cell_tau_(cell_tau) {}
 
   std::vector<std::string> get_names() const override {
     std::vector<std::string> names;
@@ -271,6 +324,10 @@ class StressPostprocessor : public DataPostprocessor<dim> {
 
   void evaluate_vector_field(const DataPostprocessorInputs::Vector<dim>& inputs,
                              std::vector<Vector<double>>& computed) const override {
+    const Voigt* tau = nullptr;
+    if (cell_tau_ != nullptr) {
+      tau = &(*cell_tau_)[inputs.template get_cell<dim>()->active_cell_index()];
+    }
     for (std::size_t q = 0; q < inputs.solution_values.size(); ++q) {
       Tensor<2, dim> grad_u;
       for (int d = 0; d < dim; ++d) {
@@ -278,7 +335,7 @@ class StressPostprocessor : public DataPostprocessor<dim> {
       }
       const double p = inputs.solution_values[q][dim];
       std::array<double, 6> total, effective;
-      to_voigt(total_stress<dim>(grad_u, p, mat_, init_), p, mat_.biot_coefficient, total,
+      to_voigt(total_stress<dim>(grad_u, p, mat_, init_, tau), p, mat_.biot_coefficient, total,
                effective);
       for (int k = 0; k < 6; ++k) {
         computed[q][k] = total[k];
@@ -290,6 +347,7 @@ class StressPostprocessor : public DataPostprocessor<dim> {
  private:
   MaterialParameters mat_;
   InitialState init_;
+  const std::vector<Voigt>* cell_tau_;
 };
 
 }  // namespace
@@ -314,6 +372,10 @@ struct BiotSolver<dim>::Impl {
   std::vector<std::pair<types::global_dof_index, double>> platen_forces;
   double time = 0.0;
   double last_dt = 0.0;  ///< 0 after a steady or undrained solve
+  /// Plasticity: tau = C : eps_p at every quadrature point (cell-major), committed and current.
+  unsigned int n_q_cell = 0;
+  std::vector<Voigt> tau_committed, tau_iter;
+  unsigned int last_iterations = 0;
   mutable std::unique_ptr<GridTools::Cache<dim>> cache;
 
   explicit Impl(BiotParameters p) : prm(std::move(p)) {}
@@ -349,6 +411,11 @@ void BiotSolver<dim>::Impl::setup() {
     solution[i] = prm.initial.pore_pressure;
   }
   old_solution = solution;
+  n_q_cell = QGauss<dim>(degree_u + 1).size();
+  if (prm.material.plasticity) {
+    tau_committed.assign(tria.n_active_cells() * n_q_cell, Voigt{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}});
+    tau_iter = tau_committed;
+  }
   setup_constraints();
 }
 
@@ -458,6 +525,10 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
   std::vector<double> div(dofs_per_cell), phi_p(dofs_per_cell);
   std::vector<Tensor<1, dim>> grad_p(dofs_per_cell);
   std::vector<double> old_div(n_q), old_p(n_q);
+  std::vector<SymmetricTensor<2, dim>> eps_now(n_q);
+  const bool plastic = prm.material.plasticity;
+  const MohrCoulombProperties mc = mohr_coulomb_properties(prm.material);
+  const Voigt s0_eff = effective_in_situ(prm.material, prm.initial);
   PoroelasticCoefficients coef;
   evaluate_linear_poroelastic(prm.material, n_q, coef);
 
@@ -474,7 +545,36 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
     cell_rhs = 0.0;
     fe_values[u_ex].get_function_divergences(old_solution, old_div);
     fe_values[p_ex].get_function_values(old_solution, old_p);
+    if (plastic) {
+      fe_values[u_ex].get_function_symmetric_gradients(solution, eps_now);
+    }
     for (unsigned int q = 0; q < n_q; ++q) {
+      // Plasticity (initial-stress iteration): the plastic stress tau = C : eps_p of the current
+      // iterate enters the right-hand side; the matrix stays elastic.
+      SymmetricTensor<2, dim> tau_q;
+      if (plastic) {
+        const std::size_t idx = cell->active_cell_index() * n_q + q;
+        const Voigt trial_total = elastic_trial(s0_eff, strain_voigt<dim>(eps_now[q]),
+                                                coef.lame_lambda[q], coef.shear_modulus[q]);
+        Voigt trial = trial_total;
+        for (int c = 0; c < 6; ++c) {
+          trial[c] -= tau_committed[idx][c];
+        }
+        bool yielded = false;
+        const Voigt ret = mohr_coulomb_return(trial, mc, yielded);
+        Voigt& tau = tau_iter[idx];
+        for (int c = 0; c < 6; ++c) {
+          tau[c] = trial_total[c] - ret[c];
+        }
+        tau_q[0][0] = tau[0];
+        tau_q[1][1] = tau[1];
+        tau_q[0][1] = tau[3];
+        if (dim == 3) {
+          tau_q[dim - 1][dim - 1] = tau[2];
+          tau_q[0][dim - 1] = tau[4];
+          tau_q[1][dim - 1] = tau[5];
+        }
+      }
       for (unsigned int k = 0; k < dofs_per_cell; ++k) {
         eps[k] = fe_values[u_ex].symmetric_gradient(k, q);
         div[k] = fe_values[u_ex].divergence(k, q);
@@ -497,7 +597,7 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
                                 storage * phi_p[i] * phi_p[j] - flow * (grad_p[i] * grad_p[j])) *
                                jxw;
         }
-        cell_rhs(i) += (-(sigma0 * eps[i]) - alpha * p0 * div[i] -
+        cell_rhs(i) += (-(sigma0 * eps[i]) + (tau_q * eps[i]) - alpha * p0 * div[i] -
                         coupling * old_div[q] * phi_p[i] - storage * old_p[q] * phi_p[i]) *
                        jxw;
       }
@@ -578,8 +678,55 @@ void BiotSolver<dim>::Impl::solve_linear() {
 template <int dim>
 void BiotSolver<dim>::Impl::step(double c_storage, double c_coupling, double c_flow) {
   old_solution = solution;
-  assemble(c_storage, c_coupling, c_flow);
-  solve_linear();
+  if (!prm.material.plasticity) {
+    assemble(c_storage, c_coupling, c_flow);
+    solve_linear();
+    last_iterations = 1;
+    return;
+  }
+  // Fixed-point (initial stress) iteration with Aitken relaxation on the displacement block.
+  Vector<double> x = solution, r(solution.size()), r_prev(solution.size());
+  double omega = 1.0;
+  const auto& s = prm.solver;
+  for (unsigned int it = 0; it < s.max_nonlinear_iterations; ++it) {
+    solution = x;
+    assemble(c_storage, c_coupling, c_flow);
+    solve_linear();
+    r = solution;
+    r -= x;
+    if (it > 0) {
+      double num = 0.0, den = 0.0;
+      for (std::size_t i = 0; i < n_u; ++i) {
+        const double d = r[i] - r_prev[i];
+        num += r_prev[i] * d;
+        den += d * d;
+      }
+      if (den > 0.0) {
+        omega = std::clamp(-omega * num / den, 0.05, 5.0);
+      }
+    }
+    double step_norm = 0.0, total_norm = 0.0;
+    for (std::size_t i = 0; i < solution.size(); ++i) {
+      x[i] += omega * r[i];
+    }
+    for (std::size_t i = 0; i < n_u; ++i) {
+      step_norm += omega * omega * r[i] * r[i];
+      total_norm += (x[i] - old_solution[i]) * (x[i] - old_solution[i]);
+    }
+    r_prev = r;
+    last_iterations = it + 1;
+    if (std::sqrt(step_norm) <= s.nonlinear_tolerance * std::sqrt(total_norm) ||
+        total_norm == 0.0) {
+      // Plastic stress of the accepted iterate.
+      solution = x;
+      assemble(c_storage, c_coupling, c_flow);
+      solution = x;
+      tau_committed = tau_iter;
+      return;
+    }
+  }
+  throw std::runtime_error("FEM: Mohr-Coulomb iteration did not converge in " +
+                           std::to_string(s.max_nonlinear_iterations) + " iterations");
 }
 
 // ---- Public interface -----------------------------------------------------------------------
@@ -705,9 +852,29 @@ std::vector<FieldSample> BiotSolver<dim>::evaluate(
       out[k].pressure_gradient[d] = grads[0][dim][d];
     }
     out[k].pressure = values[0][dim];
-    to_voigt(total_stress<dim>(grad_u, out[k].pressure, im.prm.material, im.prm.initial),
+    const Voigt* tau = nullptr;
+    if (im.prm.material.plasticity) {
+      // Plastic stress of the nearest quadrature point of the cell.
+      const QGauss<dim> cell_quadrature(im.degree_u + 1);
+      FEValues<dim> qv(*im.mapping, *im.fe, cell_quadrature, update_quadrature_points);
+      qv.reinit(cell);
+      unsigned int nearest = 0;
+      for (unsigned int q = 1; q < cell_quadrature.size(); ++q) {
+        if (qv.quadrature_point(q).distance(x) < qv.quadrature_point(nearest).distance(x)) {
+          nearest = q;
+        }
+      }
+      tau = &im.tau_committed[cell->active_cell_index() * im.n_q_cell + nearest];
+    }
+    to_voigt(total_stress<dim>(grad_u, out[k].pressure, im.prm.material, im.prm.initial, tau),
              out[k].pressure, im.prm.material.biot_coefficient, out[k].total_stress,
              out[k].effective_stress);
+    Voigt eff_tension;
+    for (int c = 0; c < 6; ++c) {
+      eff_tension[c] = -out[k].effective_stress[c];
+    }
+    out[k].yield_function =
+        mohr_coulomb_yield(eff_tension, mohr_coulomb_properties(im.prm.material));
   }
   return out;
 }
@@ -869,7 +1036,28 @@ std::string BiotSolver<dim>::vtu() const {
       dim, DataComponentInterpretation::component_is_part_of_vector);
   kinds.push_back(DataComponentInterpretation::component_is_scalar);
   data_out.add_data_vector(im.solution, names, DataOut<dim>::type_dof_data, kinds);
-  StressPostprocessor<dim> stress(im.prm.material, im.prm.initial);
+  std::vector<Voigt> cell_tau;
+  Vector<float> plastic_strain(im.tria.n_active_cells());
+  if (im.prm.material.plasticity) {
+    cell_tau.assign(im.tria.n_active_cells(), Voigt{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}});
+    const double two_g = 2.0 * im.prm.material.shear_modulus();
+    for (std::size_t c = 0; c < cell_tau.size(); ++c) {
+      double norm = 0.0;
+      for (unsigned int q = 0; q < im.n_q_cell; ++q) {
+        const Voigt& t = im.tau_committed[c * im.n_q_cell + q];
+        for (int k = 0; k < 6; ++k) {
+          cell_tau[c][k] += t[k] / im.n_q_cell;
+        }
+      }
+      for (int k = 0; k < 6; ++k) {
+        norm += cell_tau[c][k] * cell_tau[c][k] * (k < 3 ? 1.0 : 2.0);
+      }
+      plastic_strain[c] = static_cast<float>(std::sqrt(norm) / two_g);
+    }
+    data_out.add_data_vector(plastic_strain, "plastic_strain", DataOut<dim>::type_cell_data);
+  }
+  StressPostprocessor<dim> stress(im.prm.material, im.prm.initial,
+                                  im.prm.material.plasticity ? &cell_tau : nullptr);
   data_out.add_data_vector(im.solution, stress);
   data_out.build_patches(*im.mapping, im.degree_u, DataOut<dim>::curved_inner_cells);
   std::ostringstream out;
@@ -878,11 +1066,46 @@ std::string BiotSolver<dim>::vtu() const {
 }
 
 template <int dim>
+void BiotSolver<dim>::plastic_points(std::vector<std::array<double, 3>>& points,
+                                     std::vector<double>& plastic_strain) const {
+  const auto& im = *impl_;
+  points.clear();
+  plastic_strain.clear();
+  if (!im.prm.material.plasticity) {
+    return;
+  }
+  const QGauss<dim> quadrature(im.degree_u + 1);
+  FEValues<dim> fv(*im.mapping, *im.fe, quadrature, update_quadrature_points);
+  const double two_g = 2.0 * im.prm.material.shear_modulus();
+  for (const auto& cell : im.dof_handler.active_cell_iterators()) {
+    fv.reinit(cell);
+    for (unsigned int q = 0; q < quadrature.size(); ++q) {
+      const Voigt& t = im.tau_committed[cell->active_cell_index() * im.n_q_cell + q];
+      double norm = 0.0;
+      for (int k = 0; k < 6; ++k) {
+        norm += t[k] * t[k] * (k < 3 ? 1.0 : 2.0);
+      }
+      points.push_back(to_array(fv.quadrature_point(q)));
+      plastic_strain.push_back(std::sqrt(norm) / two_g);
+    }
+  }
+}
+
+template <int dim>
+unsigned int BiotSolver<dim>::last_nonlinear_iterations() const {
+  return impl_->last_iterations;
+}
+
+template <int dim>
 BiotState BiotSolver<dim>::save_state() const {
   BiotState s;
   s.solution.assign(impl_->solution.begin(), impl_->solution.end());
   s.old_solution.assign(impl_->old_solution.begin(), impl_->old_solution.end());
   s.time = impl_->time;
+  s.plastic_stress.reserve(6 * impl_->tau_committed.size());
+  for (const auto& t : impl_->tau_committed) {
+    s.plastic_stress.insert(s.plastic_stress.end(), t.begin(), t.end());
+  }
   return s;
 }
 
@@ -894,6 +1117,12 @@ void BiotSolver<dim>::restore_state(const BiotState& state) {
   std::copy(state.solution.begin(), state.solution.end(), impl_->solution.begin());
   std::copy(state.old_solution.begin(), state.old_solution.end(), impl_->old_solution.begin());
   impl_->time = state.time;
+  if (state.plastic_stress.size() == 6 * impl_->tau_committed.size()) {
+    for (std::size_t i = 0; i < impl_->tau_committed.size(); ++i) {
+      std::copy(state.plastic_stress.begin() + 6 * i, state.plastic_stress.begin() + 6 * i + 6,
+                impl_->tau_committed[i].begin());
+    }
+  }
 }
 
 template class BiotSolver<2>;

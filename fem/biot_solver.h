@@ -24,6 +24,9 @@ struct FieldSample {
   std::array<double, 3> pressure_gradient{{0.0, 0.0, 0.0}};                ///< Pa/m
   std::array<double, 6> total_stress{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};      ///< Pa
   std::array<double, 6> effective_stress{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};  ///< Pa
+  /// Mohr-Coulomb yield function of the effective stress with the material's c and phi (Pa):
+  /// > 0 where an elastic solution overstresses the rock (the yield indicator).
+  double yield_function = 0.0;
 };
 
 /// Exact fields for error norms: displacement (m) and pressure (Pa) at a point.
@@ -43,6 +46,7 @@ struct ErrorNorms {
 struct BiotState {
   std::vector<double> solution;
   std::vector<double> old_solution;
+  std::vector<double> plastic_stress;  ///< C : eps_p, 6 per quadrature point (plasticity)
   double time = 0.0;
 };
 
@@ -85,6 +89,12 @@ class BiotSolver {
   /// Integral of the total traction over a named boundary (N/m in 2D, N in 3D), tension positive.
   std::array<double, 3> boundary_force(BoundaryId boundary) const;
   ErrorNorms errors(const ExactSolution& exact) const;
+
+  /// Quadrature points and their equivalent plastic strain |eps_p| (plasticity only, else empty).
+  void plastic_points(std::vector<std::array<double, 3>>& points,
+                      std::vector<double>& plastic_strain) const;
+  /// Iterations of the last solve (1 when elastic).
+  unsigned int last_nonlinear_iterations() const;
 
   /// VTU of displacement, pressure, total and effective stress (compression positive).
   std::string vtu() const;

@@ -220,6 +220,15 @@ void MaterialParameters::declare_parameters(dealii::ParameterHandler& prm) {
                     "Intrinsic permeability of the rock (0.6 D by default). Units: m^2.");
   prm.declare_entry("Viscosity", "1e-3", Double(0.),
                     "Dynamic viscosity of the pore fluid. Units: Pa s.");
+  prm.declare_entry("Mohr-Coulomb plasticity", "false", dealii::Patterns::Bool(),
+                    "Perfectly plastic Mohr-Coulomb skeleton on the effective stress, else linear "
+                    "elastic. Units: 1.");
+  prm.declare_entry("Cohesion", "4.3e6", Double(0.), "Mohr-Coulomb cohesion c. Units: Pa.");
+  prm.declare_entry("Friction angle", "46.5", Double(0., 90.),
+                    "Mohr-Coulomb friction angle phi. Units: degrees.");
+  prm.declare_entry("Dilation angle", "0", Double(0., 90.),
+                    "Dilation angle psi of the plastic flow, at most phi (psi = phi is "
+                    "associated). Units: degrees.");
   prm.leave_subsection();
 }
 
@@ -234,6 +243,10 @@ void MaterialParameters::parse_parameters(const dealii::ParameterHandler& prm) {
   porosity = p.get_double("Porosity");
   permeability = p.get_double("Permeability");
   viscosity = p.get_double("Viscosity");
+  plasticity = p.get_bool("Mohr-Coulomb plasticity");
+  cohesion = p.get_double("Cohesion");
+  friction_angle = p.get_double("Friction angle");
+  dilation_angle = p.get_double("Dilation angle");
   p.leave_subsection();
   check();
 }
@@ -249,6 +262,15 @@ void MaterialParameters::check() const {
           "the permeability must be positive");
   require(viscosity > 0.0, "FEM material/Viscosity", to_string(viscosity),
           "the viscosity must be positive");
+  if (plasticity) {
+    require(friction_angle > 0.0 && friction_angle < 90.0, "FEM material/Friction angle",
+            to_string(friction_angle), "the friction angle must lie in (0, 90) degrees");
+    require(dilation_angle >= 0.0 && dilation_angle <= friction_angle,
+            "FEM material/Dilation angle", to_string(dilation_angle),
+            "the dilation angle must lie in [0, friction angle]");
+    require(cohesion >= 0.0, "FEM material/Cohesion", to_string(cohesion),
+            "the cohesion must not be negative");
+  }
   if (biot_modulus <= 0.0) {
     require(fluid_bulk_modulus > 0.0, "FEM material/Fluid bulk modulus",
             to_string(fluid_bulk_modulus),
@@ -325,6 +347,11 @@ void SolverParameters::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Undrained initial step", "true", Bool(),
                     "In transient mode, start with the instantaneous undrained response to the "
                     "loading. Units: 1.");
+  prm.declare_entry("Nonlinear tolerance", "1e-8", Double(0.),
+                    "Plasticity: iterations stop when the relative change of the solution falls "
+                    "below this. Units: 1.");
+  prm.declare_entry("Maximum nonlinear iterations", "2000", Integer(1, 1000000),
+                    "Plasticity: iteration limit per solve; exceeding it is an error. Units: 1.");
   prm.leave_subsection();
 }
 
@@ -336,6 +363,9 @@ void SolverParameters::parse_parameters(const dealii::ParameterHandler& prm) {
   time_step = p.get_double("Time step");
   n_time_steps = static_cast<unsigned int>(p.get_integer("Number of time steps"));
   undrained_initial_step = p.get_bool("Undrained initial step");
+  nonlinear_tolerance = p.get_double("Nonlinear tolerance");
+  max_nonlinear_iterations =
+      static_cast<unsigned int>(p.get_integer("Maximum nonlinear iterations"));
   p.leave_subsection();
   check();
 }
@@ -343,6 +373,8 @@ void SolverParameters::parse_parameters(const dealii::ParameterHandler& prm) {
 void SolverParameters::check() const {
   require(time_step > 0.0, "FEM solver/Time step", to_string(time_step),
           "the time step must be positive");
+  require(nonlinear_tolerance > 0.0, "FEM solver/Nonlinear tolerance",
+          to_string(nonlinear_tolerance), "the tolerance must be positive");
 }
 
 // ---- Initial state --------------------------------------------------------------------------

@@ -68,6 +68,10 @@ struct MaterialParameters {
   double porosity = 0.25;
   double permeability = 0.6 * 9.869233e-13;  ///< m^2
   double viscosity = 1.0e-3;                 ///< Pa s
+  bool plasticity = false;                   ///< Mohr-Coulomb perfect plasticity on sigma'
+  double cohesion = 4.3e6;                   ///< Pa
+  double friction_angle = 46.5;              ///< degrees
+  double dilation_angle = 0.0;               ///< degrees
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(const dealii::ParameterHandler& prm);
@@ -95,6 +99,8 @@ struct SolverParameters {
   double time_step = 1.0;  ///< s
   unsigned int n_time_steps = 1;
   bool undrained_initial_step = true;  ///< transient: start with the instantaneous response
+  double nonlinear_tolerance = 1e-8;   ///< relative change of the iterate, plasticity only
+  unsigned int max_nonlinear_iterations = 2000;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(const dealii::ParameterHandler& prm);
