@@ -19,7 +19,8 @@ std::string number(double v) {
 void GridParameters::declare_parameters(dem::ParameterSchema& s) {
   s.enter_subsection("SPF");
   s.enter_subsection("Flow grid");
-  s.declare_real("inner radius", 0.008, 0.0, 1.0e3, "m", "Well radius R_i: inner edge of the grid.");
+  s.declare_real("inner radius", 0.008, 0.0, 1.0e3, "m",
+                 "Well radius R_i: inner edge of the grid.");
   s.declare_real("outer radius", 0.08, 0.0, 1.0e4, "m", "Outer radius R_0 of the grid.");
   s.declare_real("bottom", 0.0, -1.0e4, 1.0e4, "m", "z of the lower platen.");
   s.declare_real("height", 0.015, 0.0, 1.0e4, "m", "Distance between the platens h.");
@@ -122,9 +123,9 @@ double CylindricalGrid::block_volume(std::size_t b) const {
 
 std::array<std::size_t, 8> CylindricalGrid::block_nodes(std::size_t i, std::size_t j,
                                                         std::size_t k) const {
-  return {node(i, j, k),         node(i + 1, j, k),         node(i + 1, j + 1, k),
-          node(i, j + 1, k),     node(i, j, k + 1),         node(i + 1, j, k + 1),
-          node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
+  return {
+      node(i, j, k),     node(i + 1, j, k),     node(i + 1, j + 1, k),     node(i, j + 1, k),
+      node(i, j, k + 1), node(i + 1, j, k + 1), node(i + 1, j + 1, k + 1), node(i, j + 1, k + 1)};
 }
 
 BlockLocation CylindricalGrid::locate(const dem::Vec3& x) const {
@@ -152,7 +153,7 @@ BlockLocation CylindricalGrid::locate(const dem::Vec3& x) const {
 std::array<double, 8> CylindricalGrid::shape_functions(double xi, double eta, double zeta) {
   // Eq. 3.13 (N8 carries the factor (z - z1)/(z2 - z1), as N5..N7 do).
   const double a0 = 1.0 - xi, b0 = 1.0 - eta, c0 = 1.0 - zeta;
-  return {a0 * b0 * c0, xi * b0 * c0, xi * eta * c0, a0 * eta * c0,
+  return {a0 * b0 * c0,   xi * b0 * c0,   xi * eta * c0,   a0 * eta * c0,
           a0 * b0 * zeta, xi * b0 * zeta, xi * eta * zeta, a0 * eta * zeta};
 }
 

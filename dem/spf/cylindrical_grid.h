@@ -6,7 +6,8 @@
 // (r, theta, z).
 //
 // Layout: node (i, j, k), i = 0..n_r, j = 0..n_theta-1, k = 0..n_z, has index
-// (k n_theta + j)(n_r + 1) + i; block (i, j, k), i < n_r, k < n_z, has index (k n_theta + j) n_r + i.
+// (k n_theta + j)(n_r + 1) + i; block (i, j, k), i < n_r, k < n_z, has index (k n_theta + j) n_r +
+// i.
 
 #include <array>
 #include <cstddef>

@@ -151,9 +151,9 @@ void DarcyFlow::set_outer_pressure_schedule(std::vector<std::pair<double, double
     throw dem::InputError("SPF outer pressure schedule", "(empty)", "at least one (t, P) point");
   for (std::size_t s = 1; s < schedule.size(); ++s)
     if (!(schedule[s].first > schedule[s - 1].first))
-      throw dem::InputError("SPF outer pressure schedule time", number(schedule[s].first),
-                            "times increasing strictly (previous " +
-                                number(schedule[s - 1].first) + " s)");
+      throw dem::InputError(
+          "SPF outer pressure schedule time", number(schedule[s].first),
+          "times increasing strictly (previous " + number(schedule[s - 1].first) + " s)");
   outer_mode_ = OuterMode::schedule;
   outer_schedule_ = std::move(schedule);
 }

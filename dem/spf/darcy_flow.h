@@ -31,12 +31,12 @@ struct FlowParameters {
   void parse_parameters(const dem::ParameterValues& values);
   void check() const;
 
-  double viscosity = 1.0e-3;               ///< Pa s (Table 3.1: 1 cP)
-  double compressibility = 4.5e-10;        ///< C_f, 1/Pa (water)
+  double viscosity = 1.0e-3;                 ///< Pa s (Table 3.1: 1 cP)
+  double compressibility = 4.5e-10;          ///< C_f, 1/Pa (water)
   double permeability = 0.6 * 9.869233e-13;  ///< m^2, initial per block (Table 3.1: 0.6 D)
-  double porosity = 0.25;                  ///< initial per block (Castlegate)
-  double well_pressure = 0.0;              ///< Pa, P_i
-  double outer_pressure = 1.0e6;           ///< Pa, P_0 (constant unless set otherwise)
+  double porosity = 0.25;                    ///< initial per block (Castlegate)
+  double well_pressure = 0.0;                ///< Pa, P_i
+  double outer_pressure = 1.0e6;             ///< Pa, P_0 (constant unless set otherwise)
 };
 
 /// Volume rates leaving the grid through each boundary (m^3/s, positive out of the grid).
