@@ -111,6 +111,7 @@ Packing make_periodic_packing(const PackingRequest& q) {
       ps.radius[i] = rs;
     // Growth uses up the Verlet skin: rebuild at every stage.
     sim.neighbors().build(ps, sim.domain());
+    sim.invalidate_neighbors();
     sim.step(steps_per_stage);
   }
   sim.step(600);  // relax at the final size

@@ -193,6 +193,7 @@ void Simulation::setup() {
   contact_.check();
   zeta_ = damping_ratio_from_restitution(contact_.restitution);
   neighbors_.build(particles_, domain_);
+  max_displacement2_ = -1.0;
   const double dt_crit = critical_time_step();
   if (integration_.time_step > 0.0) {
     if (integration_.time_step > dt_crit)
@@ -218,9 +219,13 @@ void Simulation::step(long n) {
 }
 
 void Simulation::find_contacts() {
-  if (neighbors_.needs_rebuild(particles_)) {
+  const bool rebuild = max_displacement2_ >= 0.0 && neighbors_.built_for(particles_.size())
+                           ? max_displacement2_ > 0.25 * neighbors_.skin() * neighbors_.skin()
+                           : neighbors_.needs_rebuild(particles_);
+  if (rebuild) {
     neighbors_.build(particles_, domain_);
     ensure_buffers();
+    max_displacement2_ = 0.0;
     // An automatic time step follows the stiffness as contacts form and break.
     if (integration_.time_step <= 0.0)
       dt_ = integration_.safety_factor * critical_time_step();
@@ -594,7 +599,10 @@ void Simulation::integrate_impl() {
       const double sg = static_cast<double>((v > 0.0) - (v < 0.0));
       return v + (f - alpha * std::abs(f) * sg) * inv_m * dt;
     };
-#pragma omp parallel for schedule(static)
+    const NeighborList& nl = neighbors_;
+    const bool track = nl.built_for(n);
+    double disp2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : disp2)
     for (std::size_t i = 0; i < n; ++i) {
       double f0 = fx[i], f1 = fy[i], f2 = fz[i], m0 = tx[i], m1 = ty[i], m2 = tz[i];
       for (std::size_t b = 0; b < nb; ++b) {
@@ -637,6 +645,8 @@ void Simulation::integrate_impl() {
       px[i] += vx[i] * dt;
       py[i] += vy[i] * dt;
       pz[i] += vz[i] * dt;
+      if (track)
+        disp2 = std::max(disp2, nl.displacement_squared(i, px[i], py[i], pz[i]));
       fx[i] = f0;
       fy[i] = f1;
       fz[i] = f2;
@@ -644,6 +654,11 @@ void Simulation::integrate_impl() {
       ty[i] = m1;
       tz[i] = m2;
     }
+    // Fixed particles move too; they are few, checked here.
+    for (std::size_t i = 0; i < n && track; ++i)
+      if (flags[i] & flag_fixed)
+        disp2 = std::max(disp2, nl.displacement_squared(i, px[i], py[i], pz[i]));
+    max_displacement2_ = track ? disp2 : -1.0;
     return;
   }
 #pragma omp parallel
@@ -717,6 +732,7 @@ void Simulation::integrate_impl() {
       sums_[t].external += external;
     }
   }
+  max_displacement2_ = -1.0;  // the energy path does not track displacements
   if constexpr (kEnergy) {
     EnergyBudget& e = energy_;
     double kinetic = 0.0, strain = 0.0;

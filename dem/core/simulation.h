@@ -107,6 +107,9 @@ class Simulation {
   long n_steps() const { return n_steps_; }
 
   void step(long n = 1);
+  /// Call after moving particles by hand between steps: the next step checks the Verlet
+  /// criterion from the positions instead of the displacement tracked by the integrator.
+  void invalidate_neighbors() { max_displacement2_ = -1.0; }
   void find_contacts();
   void compute_forces();
   void integrate();
@@ -155,6 +158,9 @@ class Simulation {
   bool set_up_ = false;
   bool energy_on_ = false;
   bool energy_started_ = false;
+  // Largest squared displacement since the last neighbour build, tracked by the integrator;
+  // negative when unknown (positions changed outside integrate()).
+  double max_displacement2_ = -1.0;
   EnergyBudget energy_;
   double zeta_ = 0.0;  // damping ratio from the restitution
   // Extra force/torque buffers for threads 1..T-1, six arrays of N each.

@@ -43,6 +43,12 @@ class NeighborList {
   /// Whether a particle moved more than half the skin since the last build.
   bool needs_rebuild(const ParticleSystem& particles) const;
   double max_displacement_squared(const ParticleSystem& particles) const;
+  /// Squared displacement of particle i since the last build, from its current position.
+  double displacement_squared(std::size_t i, double x, double y, double z) const {
+    const double dx = x - origin_.x - x0_[i], dy = y - origin_.y - y0_[i],
+                 dz = z - origin_.z - z0_[i];
+    return dx * dx + dy * dy + dz * dz;
+  }
   bool built_for(std::size_t n_particles) const { return built_n_ == n_particles && built_; }
 
   std::size_t n_pairs() const;

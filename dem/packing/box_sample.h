@@ -29,7 +29,7 @@ struct BoxConsolidationParameters {
   BoxSampleRequest sample;
   double wall_stiffness = 1.0e6;  ///< N/m
   double wall_friction = 0.0;
-  double servo_max_velocity = 0.2;  ///< m/s
+  double servo_max_velocity = 0.2;          ///< m/s
   Vec3 target_stress{2.0e5, 2.0e5, 2.0e5};  ///< Pa
   double stress_tolerance = 0.01;
   double unbalanced_force_tolerance = 0.01;

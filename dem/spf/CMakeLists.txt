@@ -2,6 +2,7 @@
 add_library(sandbridge_spf
   cylindrical_grid.cc
   darcy_flow.cc
+  seepage.cc
 )
 target_include_directories(sandbridge_spf PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_spf

@@ -1,0 +1,42 @@
+#pragma once
+// Seepage forces on the particles from the nodal pressures of the flow grid (thesis section 3.2.2,
+// Eq. 3.14-3.18). For a sphere of radius R the pressure integrated over its surface, with P
+// linear over the sphere, gives along each axis e
+//
+//   F_e = (2/3) pi R^2 [P(c - R e) - P(c + R e)]                                    (Eq. 3.18)
+//
+// with P taken from the shape functions of the grid (Eq. 3.11-3.13) at the two poles. For a
+// linear field this is -V grad P with V = 4/3 pi R^3.
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/core/simulation.h"
+#include "dem/core/vec3.h"
+#include "dem/spf/cylindrical_grid.h"
+#include "dem/spf/darcy_flow.h"
+
+namespace sandbridge::spf {
+
+/// Eq. 3.18 along x, y and z for one sphere (N).
+dem::Vec3 seepage_force(const CylindricalGrid& grid, const std::vector<double>& nodal_pressure,
+                        const dem::Vec3& centre, double radius);
+
+/// Applies the seepage force of the current flow pressure to every particle that is not removed,
+/// through the external-force arrays. It keeps its own contribution per particle id and replaces
+/// it at each call, so other couplings writing the same arrays are left intact.
+class SeepageCoupling : public dem::ForceCoupling {
+ public:
+  explicit SeepageCoupling(const DarcyFlow& flow) : flow_(flow) {}
+  void apply(dem::ParticleSystem& particles, double time, double dt) override;
+
+  /// Sum of the seepage forces applied at the last call (N).
+  dem::Vec3 total_force() const { return total_; }
+
+ private:
+  const DarcyFlow& flow_;
+  std::vector<dem::Vec3> applied_;  // by particle id
+  dem::Vec3 total_{};
+};
+
+}  // namespace sandbridge::spf
