@@ -9,6 +9,10 @@
 # sandbridge is on PATH, else build/*/tests/dem/dem_bench_standalone). LAMMPS comes from Debian
 # (apt-get install -y lammps); the script installs it when `lmp` is missing. Results go to
 # $OUT/results.csv and a table of medians is printed.
+#
+# On a shared machine both codes are told to yield the CPU while waiting rather than spin:
+# OMP_WAIT_POLICY=passive for our OpenMP threads, mpi_yield_when_idle for the MPI ranks of
+# LAMMPS (set SANDBRIDGE_OMP_WAIT_POLICY=active and LAMMPS_MPI_YIELD=0 on a dedicated machine).
 set -euo pipefail
 
 N=${N:-20000}
@@ -67,8 +71,9 @@ run             1
 run             $STEPS
 EOF2
 
-MPIRUN="mpirun"
-[[ $(id -u) -eq 0 ]] && MPIRUN="mpirun --allow-run-as-root"
+MPIRUN="mpirun --mca mpi_yield_when_idle ${LAMMPS_MPI_YIELD:-1}"
+[[ $(id -u) -eq 0 ]] && MPIRUN="$MPIRUN --allow-run-as-root"
+export OMP_WAIT_POLICY=${SANDBRIDGE_OMP_WAIT_POLICY:-passive}
 echo "code,threads_or_ranks,run,particle_steps_per_second,bytes_per_particle,max_rss_mb" > "$OUT/results.csv"
 
 lammps_run() {  # ranks run
