@@ -22,8 +22,8 @@ void SeepageCoupling::apply(dem::ParticleSystem& ps, double /*time*/, double /*d
     const std::uint32_t id = ps.id[i];
     if (id >= applied_.size())
       applied_.resize(static_cast<std::size_t>(id) + 1, dem::Vec3{});
-    const dem::Vec3 f = ps.is_removed(i) ? dem::Vec3{}
-                                         : seepage_force(grid, p, ps.position(i), ps.radius[i]);
+    const dem::Vec3 f =
+        ps.is_removed(i) ? dem::Vec3{} : seepage_force(grid, p, ps.position(i), ps.radius[i]);
     const dem::Vec3 change = f - applied_[id];
     ps.efx[i] += change.x;
     ps.efy[i] += change.y;
