@@ -3,6 +3,7 @@ add_library(sandbridge_spf
   cylindrical_grid.cc
   darcy_flow.cc
   seepage.cc
+  permeability.cc
 )
 target_include_directories(sandbridge_spf PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_spf

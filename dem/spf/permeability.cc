@@ -1,0 +1,211 @@
+#include "dem/spf/permeability.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+
+#include "dem/measure/measurement.h"
+
+namespace sandbridge::spf {
+
+namespace {
+
+std::string number(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+constexpr double kDarcy = 9.869233e-13;
+
+double relative_change(double now, double before) {
+  const double scale = std::max(std::abs(before), 1e-300);
+  return std::abs(now - before) / scale;
+}
+
+}  // namespace
+
+double kozeny_carman_tortike(double k0, double phi0, double eps_v) {
+  if (!(eps_v > -phi0))
+    throw std::domain_error("kozeny_carman_tortike: volumetric strain " + number(eps_v) +
+                            " closes the pore space (phi_0 = " + number(phi0) + ")");
+  const double a = 1.0 + eps_v / phi0;
+  return k0 * a * a * a / (1.0 + eps_v);  // Eq. 3.19
+}
+
+double volumetric_strain_from_porosity(double phi0, double phi) {
+  return (phi - phi0) / (1.0 - phi);
+}
+
+double sanding_permeability(double k0, double k_max, double phi_full, double phi1, double t) {
+  const double f = std::clamp((phi1 - phi_full) / (t - phi_full), 0.0, 1.0);
+  return k0 + (k_max - k0) * f;  // Eq. 3.22
+}
+
+double sanding_porosity(double n0, double n_max, double phi_full, double phi1, double t) {
+  const double f = std::clamp((phi1 - phi_full) / (t - phi_full), 0.0, 1.0);
+  return n0 + (n_max - n0) * f;  // Eq. 3.23
+}
+
+void PermeabilityParameters::declare_parameters(dem::ParameterSchema& s) {
+  s.enter_subsection("SPF");
+  s.enter_subsection("Permeability update");
+  s.declare_real("measurement sphere size", 1.6, 0.0, 10.0, "1",
+                 "Diameter of each block's measurement sphere over the block length (cube root "
+                 "of the block volume).");
+  s.declare_integer("minimum particles", 6, 1, 1000000,
+                    "Fewest particle centres a block's measurement sphere may hold.");
+  s.declare_real("sanded porosity", 0.85, 0.0, 1.0, "1",
+                 "Porosity T above which a block is fully sanded (Eq. 3.22-3.23).");
+  s.declare_real("sanded permeability", 100.0 * kDarcy, 0.0, 1.0, "m^2",
+                 "Permeability of a fully sanded block (Eq. 3.22; thesis 100 D).");
+  s.declare_real("sanded flow porosity", 0.95, 0.0, 1.0, "1",
+                 "Flow porosity of a fully sanded block (Eq. 3.23).");
+  s.leave_subsection();
+  s.leave_subsection();
+}
+
+void PermeabilityParameters::parse_parameters(const dem::ParameterValues& v_in) {
+  dem::ParameterValues v = v_in;
+  v.enter_subsection("SPF");
+  v.enter_subsection("Permeability update");
+  sphere_size = v.get_real("measurement sphere size");
+  min_particles = static_cast<int>(v.get_integer("minimum particles"));
+  sanded_porosity = v.get_real("sanded porosity");
+  max_permeability = v.get_real("sanded permeability");
+  max_porosity = v.get_real("sanded flow porosity");
+  check();
+}
+
+void PermeabilityParameters::check() const {
+  const std::string sec = "SPF/Permeability update/";
+  if (!(sphere_size > 0.0))
+    throw dem::InputError(sec + "measurement sphere size", number(sphere_size), "> 0");
+  if (min_particles < 1)
+    throw dem::InputError(sec + "minimum particles", std::to_string(min_particles), ">= 1");
+  if (!(sanded_porosity > 0.0 && sanded_porosity < 1.0))
+    throw dem::InputError(sec + "sanded porosity", number(sanded_porosity), "0 < T < 1");
+  if (!(max_permeability > 0.0))
+    throw dem::InputError(sec + "sanded permeability", number(max_permeability), "> 0 m^2");
+  if (!(max_porosity > 0.0 && max_porosity <= 1.0))
+    throw dem::InputError(sec + "sanded flow porosity", number(max_porosity), "0 < n <= 1");
+}
+
+double measurement_radius(const CylindricalGrid& grid, std::size_t b, double sphere_size) {
+  return 0.5 * sphere_size * std::cbrt(grid.block_volume(b));
+}
+
+std::vector<BlockSample> measure_blocks(const CylindricalGrid& grid, const dem::ParticleSystem& ps,
+                                        double sphere_size) {
+  const std::size_t nb = grid.n_blocks();
+  std::vector<BlockSample> out(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    const dem::Vec3 c = grid.block_centre(b);
+    const double rm = measurement_radius(grid, b, sphere_size);
+    std::size_t count = 0;
+    double solid = 0.0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+      if (ps.is_removed(i))
+        continue;
+      const double d = norm(ps.position(i) - c);
+      const double r = ps.radius[i];
+      if (d >= rm + r)
+        continue;
+      if (d < rm)
+        ++count;
+      solid += dem::sphere_intersection_volume(rm, r, d);
+    }
+    out[b].n_particles = count;
+    out[b].porosity = 1.0 - solid / (4.0 / 3.0 * M_PI * rm * rm * rm);
+  }
+  return out;
+}
+
+double UpdateChange::max() const {
+  return std::max({particles, permeability, porosity});
+}
+
+PermeabilityUpdate::PermeabilityUpdate(const PermeabilityParameters& p, const CylindricalGrid& grid)
+    : p_(p), grid_(grid) {
+  p_.check();
+}
+
+void PermeabilityUpdate::initialise(const dem::ParticleSystem& ps, double k0) {
+  if (!(k0 > 0.0))
+    throw dem::InputError("SPF/Darcy flow/permeability", number(k0), "> 0 m^2");
+  last_ = measure_blocks(grid_, ps, p_.sphere_size);
+  const std::size_t nb = grid_.n_blocks();
+  std::size_t fewest = last_.empty() ? 0 : last_[0].n_particles, worst = 0;
+  for (std::size_t b = 0; b < nb; ++b)
+    if (last_[b].n_particles < fewest) {
+      fewest = last_[b].n_particles;
+      worst = b;
+    }
+  if (fewest < static_cast<std::size_t>(p_.min_particles)) {
+    const auto ijk = grid_.block_ijk(worst);
+    throw dem::InputError(
+        "SPF/Permeability update/minimum particles", std::to_string(p_.min_particles),
+        "the measurement sphere of block (" + std::to_string(ijk[0]) + ", " +
+            std::to_string(ijk[1]) + ", " + std::to_string(ijk[2]) + ") holds " +
+            std::to_string(fewest) +
+            " particle(s); use a coarser flow grid (fewer blocks r/theta/z) or a larger "
+            "measurement sphere size");
+  }
+  k0_.assign(nb, k0);
+  k_ = k0_;
+  phi0_.resize(nb);
+  n_.resize(nb);
+  for (std::size_t b = 0; b < nb; ++b)
+    phi0_[b] = n_[b] = last_[b].porosity;
+  phi_full_.assign(nb, 0.0);
+  k_onset_.assign(nb, k0);
+  n_onset_ = n_;
+  sanding_.assign(nb, 0);
+  full_.assign(nb, 0);
+}
+
+UpdateChange PermeabilityUpdate::update(const dem::ParticleSystem& ps) {
+  if (last_.size() != grid_.n_blocks())
+    throw std::logic_error("PermeabilityUpdate::update before initialise");
+  const std::vector<BlockSample> now = measure_blocks(grid_, ps, p_.sphere_size);
+  UpdateChange change;
+  for (std::size_t b = 0; b < now.size(); ++b) {
+    const double k_before = k_[b], n_before = n_[b];
+    const std::size_t n_start = last_[b].n_particles;
+    if (!sanding_[b] && now[b].n_particles < n_start) {
+      // Onset of sanding: remember the state before it (phi_full, k_0 and n_0 of Eq. 3.22-3.23).
+      sanding_[b] = 1;
+      phi_full_[b] = last_[b].porosity;
+      k_onset_[b] = k_[b];
+      n_onset_[b] = n_[b];
+    }
+    const double phi1 = now[b].porosity;
+    if (sanding_[b]) {
+      if (phi1 >= p_.sanded_porosity) {
+        full_[b] = 1;
+        k_[b] = p_.max_permeability;
+        n_[b] = p_.max_porosity;
+      } else {
+        k_[b] = sanding_permeability(k_onset_[b], p_.max_permeability, phi_full_[b], phi1,
+                                     p_.sanded_porosity);
+        n_[b] =
+            sanding_porosity(n_onset_[b], p_.max_porosity, phi_full_[b], phi1, p_.sanded_porosity);
+      }
+    } else {
+      const double eps_v = volumetric_strain_from_porosity(phi0_[b], phi1);
+      k_[b] = kozeny_carman_tortike(k0_[b], phi0_[b], eps_v);  // Eq. 3.19
+      n_[b] = phi1;
+    }
+    change.particles = std::max(
+        change.particles, relative_change(static_cast<double>(now[b].n_particles),
+                                          static_cast<double>(std::max<std::size_t>(n_start, 1))));
+    change.permeability = std::max(change.permeability, relative_change(k_[b], k_before));
+    change.porosity = std::max(change.porosity, relative_change(n_[b], n_before));
+  }
+  last_ = now;
+  return change;
+}
+
+}  // namespace sandbridge::spf
