@@ -43,6 +43,15 @@ void declare_fem_wellbore(dealii::ParameterHandler& prm) {
   prm.declare_entry("Write VTU", "true", Bool(),
                     "Write the displacement, pressure and stress fields as fem_wellbore.vtu. "
                     "Units: 1.");
+  prm.declare_entry("Mohr-Coulomb plasticity", "false", Bool(),
+                    "Solve with a perfectly plastic Mohr-Coulomb skeleton (Rock cohesion and "
+                    "friction angle), else elastic. Units: 1.");
+  prm.declare_entry("Dilation angle", "0", Double(0., 90.),
+                    "Dilation angle of the plastic flow, at most the friction angle. Units: "
+                    "degrees.");
+  prm.declare_entry(
+      "Load steps", "8", Integer(1, 10000),
+      "Plasticity: drilling and drawdown applied in this many equal steps. Units: 1.");
   prm.declare_entry("Profile angle", "0", Double(0., 90.),
                     "Angle from the sigma_H direction (x) of the first radial profile; the second "
                     "is 90 degrees from it. Units: degrees.");
@@ -55,6 +64,7 @@ struct FemWellboreScene {
   long n_points = 0;
   bool write_vtu = true;
   double profile_angle = 0.0;  ///< rad
+  unsigned int load_steps = 1;
 };
 
 FemWellboreScene read_fem_wellbore(const dealii::ParameterHandler& const_prm) {
@@ -70,6 +80,9 @@ FemWellboreScene read_fem_wellbore(const dealii::ParameterHandler& const_prm) {
   scene.n_points = prm.get_integer("Profile points");
   scene.write_vtu = prm.get_bool("Write VTU");
   scene.profile_angle = prm.get_double("Profile angle") * kPi / 180.0;
+  const bool plastic = prm.get_bool("Mohr-Coulomb plasticity");
+  const double dilation = prm.get_double("Dilation angle");
+  scene.load_steps = plastic ? static_cast<unsigned int>(prm.get_integer("Load steps")) : 1;
   prm.leave_subsection();
 
   const auto& w = scene.wellbore;
@@ -89,6 +102,10 @@ FemWellboreScene read_fem_wellbore(const dealii::ParameterHandler& const_prm) {
   b.material.porosity = w.rock.porosity;
   b.material.permeability = w.rock.permeability_elastic;
   b.material.viscosity = w.fluid.viscosity;
+  b.material.plasticity = plastic;
+  b.material.cohesion = w.rock.cohesion;
+  b.material.friction_angle = w.rock.friction_angle;
+  b.material.dilation_angle = dilation;
   require_input(w.rock.beta >= w.rock.porosity, "Rock/Beta", w.rock.beta,
                 "a Biot coefficient not below the porosity (the FEM storage needs it)");
   b.solver.element = equal_order ? fem::Element::equal_order : fem::Element::taylor_hood;
@@ -156,12 +173,42 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
     context.timer().add(phase, std::chrono::duration<double>(now - tic).count());
     tic = now;
   };
-  fem::BiotSolver<2> solver(scene.biot);
+  const bool plastic = scene.biot.material.plasticity;
+  // Drilling and drawdown in load steps: the wall stress goes from the in-situ value to P_i and
+  // the pressure at the wall from P_0 to P_i (one step when elastic).
+  auto loading_at = [&](double s) {
+    fem::BoundaryConditions bc = scene.biot.boundary;
+    const double sigma_wall = w.loading.sigma_h + p0;
+    for (auto& c : bc.mechanical) {
+      if (c.boundary == fem::BoundaryId::well) {
+        c.value = sigma_wall + s * (pw - sigma_wall);
+      }
+    }
+    for (auto& c : bc.hydraulic) {
+      if (c.boundary == fem::BoundaryId::well) {
+        c.value = p0 + s * (pw - p0);
+      }
+    }
+    return bc;
+  };
+  fem::BiotParameters first = scene.biot;
+  first.boundary = loading_at(1.0 / scene.load_steps);
+  fem::BiotSolver<2> solver(first);
   lap("FEM setup");
-  solver.solve_steady();
+  unsigned int iterations = 0;
+  for (unsigned int step = 1; step <= scene.load_steps; ++step) {
+    if (step > 1) {
+      solver.set_boundary_conditions(loading_at(static_cast<double>(step) / scene.load_steps));
+    }
+    solver.solve_steady();
+    iterations += solver.last_nonlinear_iterations();
+  }
   lap("FEM assemble and solve");
   context.log("FEM wellbore: " + std::to_string(solver.n_cells()) + " cells, " +
-              std::to_string(solver.n_dofs()) + " dofs (drained steady state, elastic)");
+              std::to_string(solver.n_dofs()) + " dofs, drained steady state, " +
+              (plastic ? "Mohr-Coulomb (" + std::to_string(scene.load_steps) + " load steps, " +
+                             std::to_string(iterations) + " iterations)"
+                       : std::string("elastic")));
 
   std::vector<std::array<double, 3>> points;
   std::vector<double> radii;
@@ -209,7 +256,7 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
     const double ur = s.displacement[0] * c + s.displacement[1] * n;
     const double a = mat.biot_coefficient;
     const double f = mohr_coulomb(rr - s.pressure, tt - s.pressure, w.rock.cohesion, phi);
-    if (f > 0.0) {
+    if (f > 1e-3 * w.rock.cohesion) {
       yield_radius = std::max(yield_radius, r);
     }
     // Elastic closed form: Risnes' elastic zone with R_c = R_i (isotropic, with flow), else
@@ -226,7 +273,7 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
       e_rr = e.rr;
       e_tt = e.tt;
     }
-    if (std::isfinite(e_rr)) {
+    if (std::isfinite(e_rr) && !plastic) {
       max_elastic_error = std::max({max_elastic_error, std::abs(rr - e_rr), std::abs(tt - e_tt)});
       elastic_scale = std::max({elastic_scale, std::abs(e_rr), std::abs(e_tt)});
     }
@@ -243,6 +290,20 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
     lap("VTU output");
   }
 
+  if (plastic) {
+    std::vector<std::array<double, 3>> qp;
+    std::vector<double> eps_p;
+    solver.plastic_points(qp, eps_p);
+    double rc = ri;
+    for (std::size_t i = 0; i < qp.size(); ++i) {
+      if (eps_p[i] > 1e-7) {
+        rc = std::max(rc, std::hypot(qp[i][0], qp[i][1]));
+      }
+    }
+    context.results()["fem_plastic_radius_m"] = rc;
+    context.log("FEM Mohr-Coulomb plastic radius " + std::to_string(rc * 1e3) + " mm (Risnes " +
+                std::to_string(risnes.plastic_radius() * 1e3) + " mm)");
+  }
   const double quarter = scene.biot.mesh.geometry == fem::Geometry::quarter_annulus ? 4.0 : 1.0;
   const double rate = quarter * w.geometry.height * solver.boundary_flux(fem::BoundaryId::well);
   context.results()["n_dofs"] = solver.n_dofs();
@@ -266,7 +327,8 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
   }
 
   PlotSpec plot;
-  plot.title = "FEM wellbore (elastic, drained): stresses along sigma_H";
+  plot.title = std::string("FEM wellbore (") + (plastic ? "Mohr-Coulomb" : "elastic") +
+               ", drained): stresses along sigma_H";
   plot.xlabel = "r [mm]";
   plot.ylabel = "total stress [MPa]";
   plot.x_scale = 1e3;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "bridge/verify/verification.h"
 #include "fem/analytic/closed_forms.h"
@@ -344,6 +345,45 @@ std::vector<VerificationRow> oscillation_case() {
                        1.0, 0.0, "known inf-sup failure of equal order")};
 }
 
+std::vector<VerificationRow> duncan_fama_case() {
+  // Table 3.1 rock at 60 MPa without flow, R_0 = 20 R_w, drilling in 6 load steps.
+  const double rw = 0.008, sigma = 60e6, c = 4.3e6, phi = 46.5;
+  auto p = quarter_annulus(rw, 20 * rw, 0);
+  p.mesh.n_radial_cells = 48;
+  p.mesh.n_circumferential_cells = 4;
+  p.material.plasticity = true;
+  p.material.cohesion = c;
+  p.material.friction_angle = phi;
+  p.initial.sigma_H = p.initial.sigma_h = p.initial.sigma_v = sigma;
+  p.boundary.hydraulic = {hyd(BoundaryId::well, HydraulicType::pressure, 0.0)};
+  std::unique_ptr<BiotSolver<2>> solver;
+  for (int step = 1; step <= 6; ++step) {
+    p.boundary.mechanical = {
+        mech(BoundaryId::well, MechanicalType::normal_stress, sigma * (1.0 - step / 6.0)),
+        mech(BoundaryId::outer, MechanicalType::in_situ),
+        mech(BoundaryId::symmetry_x, MechanicalType::roller),
+        mech(BoundaryId::symmetry_y, MechanicalType::roller)};
+    if (!solver) {
+      solver = std::make_unique<BiotSolver<2>>(p);
+    } else {
+      solver->set_boundary_conditions(p.boundary);
+    }
+    solver->solve_steady();
+  }
+  std::vector<std::array<double, 3>> pts;
+  std::vector<double> eps_p;
+  solver->plastic_points(pts, eps_p);
+  double rc = rw;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (eps_p[i] > 1e-7) {
+      rc = std::max(rc, std::hypot(pts[i][0], pts[i][1]));
+    }
+  }
+  return {relative_row("plastic radius, 60 MPa, no flow [m]", rc,
+                       an::duncan_fama_plastic_radius(rw, sigma, 0.0, c, phi * M_PI / 180.0), 0.05,
+                       "Duncan-Fama ground reaction")};
+}
+
 }  // namespace
 
 std::vector<VerificationCase> fem_verification_cases() {
@@ -355,6 +395,8 @@ std::vector<VerificationCase> fem_verification_cases() {
       {"fem-terzaghi", "FEM 1D consolidation", terzaghi_case},
       {"fem-mandel", "FEM Mandel's problem with the Mandel-Cryer rise", mandel_case},
       {"fem-convergence", "FEM displacement error order under refinement", convergence_case},
+      {"fem-duncan-fama", "FEM Mohr-Coulomb plastic radius around the well, no flow",
+       duncan_fama_case},
       {"fem-q1q1-oscillation", "FEM pressure oscillation of Q1/Q1 at a small time step",
        oscillation_case},
   };
