@@ -4,6 +4,7 @@ add_library(sandbridge_spf
   darcy_flow.cc
   seepage.cc
   permeability.cc
+  cycle.cc
 )
 target_include_directories(sandbridge_spf PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_spf

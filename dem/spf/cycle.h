@@ -1,0 +1,70 @@
+#pragma once
+// The SPF coupling cycle of section 3.2.2-3.2.3 (Fig. 3.4): solve the flow grid, apply the
+// seepage forces, run N DEM steps, update porosity and permeability per block, and repeat until
+// the particle counts, permeabilities and porosities of every block change less than a tolerance
+// between two iterations (section 3.4.1: 5 %, 10,000 DEM steps per iteration).
+//
+// The flow is advanced over the DEM time of each iteration (N dt, implicit Euler, Eq. 3.10) with
+// d(phi)/dt per block from the porosity change of the last iteration, or solved for its steady
+// state when `steady flow` is set.
+
+#include <memory>
+#include <vector>
+
+#include "dem/core/parameters.h"
+#include "dem/core/simulation.h"
+#include "dem/spf/darcy_flow.h"
+#include "dem/spf/permeability.h"
+#include "dem/spf/seepage.h"
+
+namespace sandbridge::spf {
+
+struct CycleParameters {
+  static void declare_parameters(dem::ParameterSchema& schema);
+  void parse_parameters(const dem::ParameterValues& values);
+  void check() const;
+
+  long dem_steps = 10000;   ///< DEM steps per flow iteration (section 3.4.2)
+  double tolerance = 0.05;  ///< convergence on counts, k and phi per block (section 3.4.1)
+  int max_iterations = 100;
+  bool steady_flow = false;
+};
+
+struct IterationReport {
+  int iteration = 0;
+  UpdateChange change;
+  BoundaryFluxes fluxes;      ///< of the flow solve of this iteration (m^3/s)
+  double flow_seconds = 0.0;  ///< wall-clock time of the flow solve
+  double dem_seconds = 0.0;   ///< of the DEM steps (seepage forces included)
+  double update_seconds = 0.0;
+  bool converged = false;
+};
+
+class SpfCycle {
+ public:
+  /// The simulation must be set up; the cycle registers its seepage coupling with it.
+  SpfCycle(dem::Simulation& sim, DarcyFlow& flow, const PermeabilityParameters& permeability,
+           const CycleParameters& cycle);
+
+  /// Measures the blocks (phi_0, counts), gives the flow the measured porosity and k_0.
+  void initialise();
+  /// One iteration: flow, seepage forces over N DEM steps, update.
+  IterationReport iterate();
+  /// Iterates until converged or max_iterations; returns every iteration's report.
+  std::vector<IterationReport> run();
+
+  const PermeabilityUpdate& permeability() const { return update_; }
+  const SeepageCoupling& seepage() const { return seepage_; }
+
+ private:
+  dem::Simulation& sim_;
+  DarcyFlow& flow_;
+  CycleParameters p_;
+  PermeabilityUpdate update_;
+  SeepageCoupling seepage_;
+  std::vector<double> previous_porosity_;
+  int iteration_ = 0;
+  bool initialised_ = false;
+};
+
+}  // namespace sandbridge::spf
