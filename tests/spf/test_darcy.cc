@@ -5,6 +5,8 @@
 // - on geometric spacing the logarithmic profile is reproduced at the nodes to round-off;
 // - transient mass balance (storage change + boundary outflow + porosity source = 0) to
 //   round-off, with heterogeneous permeability, porosity rates and a pressure schedule;
+// - a uniform porosity source in steady state against its closed form, second order;
+// - implicit Euler first order in time against a fine-step reference;
 // - the factorisation is reused while permeability, porosity and dt stay the same;
 // - bad input is rejected with the parameter named.
 #include <gtest/gtest.h>
@@ -162,6 +164,83 @@ TEST(DarcyTransient, FieldOnTheOuterBoundary) {
     for (std::size_t j = 0; j < 8; ++j)
       EXPECT_EQ(flow.pressure()[flow.grid().node(4, j, k)], field[k * 8 + j]);
   EXPECT_THROW(flow.set_outer_pressure(std::vector<double>(5, 0.0)), std::invalid_argument);
+}
+
+// Uniform d(phi)/dt = s in steady state: (k/mu)(1/r)(r P')' = s, so
+// P = mu s r^2/(4k) + A ln r + B with P(R_i) = P_i, P(R_0) = P_0 (Eq. 3.10 without storage).
+TEST(DarcySteady, UniformPorositySourceSecondOrder) {
+  const double s = 2.0e-3;  // 1/s, dilating: draws fluid in from both boundaries
+  std::vector<double> errors;
+  for (int n : {8, 16, 32}) {
+    GridParameters g;
+    g.n_r = n;
+    g.n_theta = 6;
+    g.n_z = 1;
+    g.spacing = RadialSpacing::uniform;
+    FlowParameters f;
+    f.well_pressure = 1.0e6;
+    f.outer_pressure = 1.0e6;
+    DarcyFlow flow(g, f);
+    flow.set_porosity_rate(std::vector<double>(flow.grid().n_blocks(), s));
+    flow.solve_steady();
+    const double c = f.viscosity * s / (4.0 * f.permeability);
+    const double ri = g.inner_radius, ro = g.outer_radius;
+    // P = c r^2 + A ln(r/R_i) + B
+    const double b = f.well_pressure - c * ri * ri;
+    const double a = (f.outer_pressure - c * ro * ro - b) / std::log(ro / ri);
+    double worst = 0.0, scale = 0.0;
+    for (std::size_t m = 0; m < flow.grid().n_nodes(); ++m) {
+      const double r = flow.grid().r(flow.grid().node_ijk(m)[0]);
+      const double exact = c * r * r + a * std::log(r / ri) + b;
+      worst = std::max(worst, std::abs(flow.pressure()[m] - exact));
+      scale = std::max(scale, std::abs(exact - f.well_pressure));
+    }
+    errors.push_back(worst / scale);
+    // Steady mass balance: what the dilation draws in enters through the two boundaries.
+    const double volume = M_PI * (ro * ro - ri * ri) * g.height;
+    EXPECT_NEAR(flow.boundary_fluxes().total(), -s * volume, 1e-10 * s * volume);
+    EXPECT_LT(flow.boundary_fluxes().well, 0.0);
+    EXPECT_LT(flow.boundary_fluxes().outer, 0.0);
+  }
+  for (std::size_t m = 1; m < errors.size(); ++m) {
+    const double order = std::log2(errors[m - 1] / errors[m]);
+    std::printf("uniform source, n_r %d: error %.3e, order %.3f\n", 8 << m, errors[m], order);
+    EXPECT_GT(order, 1.8);
+  }
+  EXPECT_LT(errors.back(), 0.01);
+}
+
+// Implicit Euler is first order in time: errors against a fine-step reference on the same grid
+// halve with dt.
+TEST(DarcyTransient, FirstOrderInTime) {
+  GridParameters g;
+  g.n_r = 6;
+  g.n_theta = 6;
+  g.n_z = 1;
+  FlowParameters f;
+  const double t_end = 4.0e-7;  // comparable with the diffusion time of the cylinder
+  auto run = [&](int n_steps) {
+    DarcyFlow flow(g, f);
+    flow.set_uniform_pressure(0.0);
+    for (int s = 0; s < n_steps; ++s)
+      flow.advance(t_end / n_steps);
+    return flow.pressure();
+  };
+  const std::vector<double> reference = run(5120);
+  std::vector<double> errors;
+  for (int n : {10, 20, 40, 80}) {
+    const std::vector<double> p = run(n);
+    double worst = 0.0;
+    for (std::size_t m = 0; m < p.size(); ++m)
+      worst = std::max(worst, std::abs(p[m] - reference[m]) / f.outer_pressure);
+    errors.push_back(worst);
+  }
+  for (std::size_t m = 1; m < errors.size(); ++m) {
+    const double order = std::log2(errors[m - 1] / errors[m]);
+    std::printf("dt = t/%d: error %.3e, order %.3f\n", 10 << m, errors[m], order);
+    EXPECT_GT(order, 0.85);
+    EXPECT_LT(order, 1.3);
+  }
 }
 
 TEST(DarcyInput, RejectsImpossibleValues) {
