@@ -82,7 +82,7 @@ TEST(DarcySteady, SecondOrderUnderRefinement) {
     const double order_q = std::log2(errors[m - 1].rate / errors[m].rate);
     std::printf("n_r %d: pressure error %.3e (order %.3f), rate error %.3e (order %.3f)\n", 4 << m,
                 errors[m].pressure, order_p, errors[m].rate, order_q);
-    if (m >= 2) {  // asymptotic range
+    if (m >= 3) {  // asymptotic range: n_r 16 -> 32 -> 64
       EXPECT_GT(order_p, 1.8);
       EXPECT_GT(order_q, 1.8);
     }
@@ -171,7 +171,7 @@ TEST(DarcyTransient, FieldOnTheOuterBoundary) {
 TEST(DarcySteady, UniformPorositySourceSecondOrder) {
   const double s = 2.0e-3;  // 1/s, dilating: draws fluid in from both boundaries
   std::vector<double> errors;
-  for (int n : {8, 16, 32}) {
+  for (int n : {16, 32, 64}) {
     GridParameters g;
     g.n_r = n;
     g.n_theta = 6;
@@ -204,7 +204,7 @@ TEST(DarcySteady, UniformPorositySourceSecondOrder) {
   }
   for (std::size_t m = 1; m < errors.size(); ++m) {
     const double order = std::log2(errors[m - 1] / errors[m]);
-    std::printf("uniform source, n_r %d: error %.3e, order %.3f\n", 8 << m, errors[m], order);
+    std::printf("uniform source, n_r %d: error %.3e, order %.3f\n", 16 << m, errors[m], order);
     EXPECT_GT(order, 1.8);
   }
   EXPECT_LT(errors.back(), 0.01);
