@@ -1,11 +1,14 @@
 #include "dem/spf/seepage.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace sandbridge::spf {
 
 dem::Vec3 seepage_force(const CylindricalGrid& grid, const std::vector<double>& p,
-                        const dem::Vec3& c, double radius) {
+                        const dem::Vec3& c, double radius, SeepageMethod method) {
+  if (method == SeepageMethod::gradient)  // Eq. 3.18 for linear P: -V grad P
+    return -(4.0 / 3.0 * M_PI * radius * radius * radius) * grid.gradient(p, c);
   const double a = 2.0 / 3.0 * M_PI * radius * radius;  // Eq. 3.18
   const dem::Vec3 ex{radius, 0.0, 0.0}, ey{0.0, radius, 0.0}, ez{0.0, 0.0, radius};
   return {a * (grid.interpolate(p, c - ex) - grid.interpolate(p, c + ex)),
@@ -17,20 +20,31 @@ void SeepageCoupling::apply(dem::ParticleSystem& ps, double /*time*/, double /*d
   ps.enable_external_force();
   const CylindricalGrid& grid = flow_.grid();
   const std::vector<double>& p = flow_.pressure();
-  total_ = dem::Vec3{};
-  for (std::size_t i = 0; i < ps.size(); ++i) {
+  const std::size_t n = ps.size();
+  std::uint32_t max_id = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    max_id = std::max(max_id, ps.id[i]);
+  if (n > 0 && max_id >= applied_.size())
+    applied_.resize(static_cast<std::size_t>(max_id) + 1, dem::Vec3{});
+  double sx = 0.0, sy = 0.0, sz = 0.0;
+  const long nl = static_cast<long>(n);
+#pragma omp parallel for schedule(static) reduction(+ : sx, sy, sz)
+  for (long li = 0; li < nl; ++li) {
+    const std::size_t i = static_cast<std::size_t>(li);
     const std::uint32_t id = ps.id[i];
-    if (id >= applied_.size())
-      applied_.resize(static_cast<std::size_t>(id) + 1, dem::Vec3{});
-    const dem::Vec3 f =
-        ps.is_removed(i) ? dem::Vec3{} : seepage_force(grid, p, ps.position(i), ps.radius[i]);
+    const dem::Vec3 f = ps.is_removed(i)
+                            ? dem::Vec3{}
+                            : seepage_force(grid, p, ps.position(i), ps.radius[i], method_);
     const dem::Vec3 change = f - applied_[id];
     ps.efx[i] += change.x;
     ps.efy[i] += change.y;
     ps.efz[i] += change.z;
     applied_[id] = f;
-    total_ += f;
+    sx += f.x;
+    sy += f.y;
+    sz += f.z;
   }
+  total_ = {sx, sy, sz};
 }
 
 }  // namespace sandbridge::spf

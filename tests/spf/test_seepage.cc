@@ -74,6 +74,28 @@ TEST(Seepage, OneParticleAxialGradientExact) {
   EXPECT_NEAR(f.y, 0.0, 1e-12 * v * g);
 }
 
+TEST(Seepage, PolePressuresAgreeWithTheCentreGradient) {
+  // In a field linear in r and z the six pole pressures of Eq. 3.18 and -V grad P at the centre
+  // give the same force up to the curvature of r over the sphere (R/r ~ 1e-2 here: O(1e-4)).
+  const CylindricalGrid grid{GridParameters{}};
+  const auto p = nodal_field(
+      grid, [&](const dem::Vec3& x) { return 1.0e6 + 3.0e7 * std::hypot(x.x, x.y) + 1.0e7 * x.z; });
+  const auto q = nodal_field(grid, [&](const dem::Vec3& x) { return 2.0e7 * x.x - 1.0e7 * x.y; });
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> ur(0.012, 0.075), ut(0.0, 2 * M_PI), uz(0.001, 0.014);
+  for (int s = 0; s < 100; ++s) {
+    const double r = ur(rng), t = ut(rng);
+    const dem::Vec3 c{r * std::cos(t), r * std::sin(t), uz(rng)};
+    for (const auto* field : {&p, &q}) {
+      const dem::Vec3 fg = seepage_force(grid, *field, c, 0.5e-3, SeepageMethod::gradient);
+      const dem::Vec3 fp = seepage_force(grid, *field, c, 0.5e-3, SeepageMethod::poles);
+      // Across a block face the two use different blocks' polynomials: allow the O(dtheta)
+      // jump of the gradient for the Cartesian field q, O(R/r) for p.
+      EXPECT_LT(norm(fg - fp), (field == &p ? 1e-3 : 0.2) * norm(fg)) << s;
+    }
+  }
+}
+
 TEST(Seepage, OneParticleHorizontalGradientWithinOnePercent) {
   // A Cartesian-uniform horizontal gradient is not in the trilinear (r, theta, z) space: at the
   // middle of a block in theta the chord of cos(theta) costs 1 - cos(dtheta/2), 1.5 % at the
