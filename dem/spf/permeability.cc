@@ -63,6 +63,9 @@ void PermeabilityParameters::declare_parameters(dem::ParameterSchema& s) {
                  "Permeability of a fully sanded block (Eq. 3.22; thesis 100 D).");
   s.declare_real("sanded flow porosity", 0.95, 0.0, 1.0, "1",
                  "Flow porosity of a fully sanded block (Eq. 3.23).");
+  s.declare_bool("clip to grid", true,
+                 "Measure porosity over the part of each sphere inside the grid, not counting "
+                 "the well and the space beyond the platens as pores.");
   s.leave_subsection();
   s.leave_subsection();
 }
@@ -76,6 +79,7 @@ void PermeabilityParameters::parse_parameters(const dem::ParameterValues& v_in) 
   sanded_porosity = v.get_real("sanded porosity");
   max_permeability = v.get_real("sanded permeability");
   max_porosity = v.get_real("sanded flow porosity");
+  clip_to_grid = v.get_bool("clip to grid");
   check();
 }
 
@@ -97,8 +101,32 @@ double measurement_radius(const CylindricalGrid& grid, std::size_t b, double sph
   return 0.5 * sphere_size * std::cbrt(grid.block_volume(b));
 }
 
+double measurement_inside_fraction(const CylindricalGrid& grid, std::size_t b, double sphere_size,
+                                   int n) {
+  const dem::Vec3 c = grid.block_centre(b);
+  const double rm = measurement_radius(grid, b, sphere_size);
+  const GridParameters& g = grid.parameters();
+  const double h = 2.0 * rm / n;
+  long in_sphere = 0, inside = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) {
+        const dem::Vec3 d{-rm + (i + 0.5) * h, -rm + (j + 0.5) * h, -rm + (k + 0.5) * h};
+        if (norm2(d) > rm * rm)
+          continue;
+        ++in_sphere;
+        const dem::Vec3 x = c + d;
+        const double r = std::hypot(x.x - g.centre_x, x.y - g.centre_y);
+        if (r >= g.inner_radius && r <= g.outer_radius && x.z >= g.bottom &&
+            x.z <= g.bottom + g.height)
+          ++inside;
+      }
+  return static_cast<double>(inside) / static_cast<double>(std::max(in_sphere, 1L));
+}
+
 std::vector<BlockSample> measure_blocks(const CylindricalGrid& grid, const dem::ParticleSystem& ps,
-                                        double sphere_size) {
+                                        double sphere_size,
+                                        const std::vector<double>& inside_fraction) {
   const std::size_t nb = grid.n_blocks();
   std::vector<BlockSample> out(nb);
   for (std::size_t b = 0; b < nb; ++b) {
@@ -118,7 +146,8 @@ std::vector<BlockSample> measure_blocks(const CylindricalGrid& grid, const dem::
       solid += dem::sphere_intersection_volume(rm, r, d);
     }
     out[b].n_particles = count;
-    out[b].porosity = 1.0 - solid / (4.0 / 3.0 * M_PI * rm * rm * rm);
+    const double fraction = inside_fraction.empty() ? 1.0 : inside_fraction[b];
+    out[b].porosity = 1.0 - solid / (fraction * 4.0 / 3.0 * M_PI * rm * rm * rm);
   }
   return out;
 }
@@ -130,12 +159,15 @@ double UpdateChange::max() const {
 PermeabilityUpdate::PermeabilityUpdate(const PermeabilityParameters& p, const CylindricalGrid& grid)
     : p_(p), grid_(grid) {
   p_.check();
+  if (p_.clip_to_grid)
+    for (std::size_t b = 0; b < grid_.n_blocks(); ++b)
+      inside_.push_back(measurement_inside_fraction(grid_, b, p_.sphere_size));
 }
 
 void PermeabilityUpdate::initialise(const dem::ParticleSystem& ps, double k0) {
   if (!(k0 > 0.0))
     throw dem::InputError("SPF/Darcy flow/permeability", number(k0), "> 0 m^2");
-  last_ = measure_blocks(grid_, ps, p_.sphere_size);
+  last_ = measure_blocks(grid_, ps, p_.sphere_size, inside_);
   const std::size_t nb = grid_.n_blocks();
   std::size_t fewest = last_.empty() ? 0 : last_[0].n_particles, worst = 0;
   for (std::size_t b = 0; b < nb; ++b)
@@ -169,7 +201,7 @@ void PermeabilityUpdate::initialise(const dem::ParticleSystem& ps, double k0) {
 UpdateChange PermeabilityUpdate::update(const dem::ParticleSystem& ps) {
   if (last_.size() != grid_.n_blocks())
     throw std::logic_error("PermeabilityUpdate::update before initialise");
-  const std::vector<BlockSample> now = measure_blocks(grid_, ps, p_.sphere_size);
+  const std::vector<BlockSample> now = measure_blocks(grid_, ps, p_.sphere_size, inside_);
   UpdateChange change;
   for (std::size_t b = 0; b < now.size(); ++b) {
     const double k_before = k_[b], n_before = n_[b];

@@ -47,6 +47,8 @@ struct PermeabilityParameters {
   double sanded_porosity = 0.85;                   ///< T of Eq. 3.22-3.23
   double max_permeability = 100.0 * 9.869233e-13;  ///< m^2, 100 D (section 3.4.2)
   double max_porosity = 0.95;                      ///< n_max of Eq. 3.23
+  /// Porosity over the part of each sphere inside the grid (see measure_blocks).
+  bool clip_to_grid = true;
 };
 
 struct BlockSample {
@@ -56,9 +58,16 @@ struct BlockSample {
 
 /// Measurement sphere radius of block b (m).
 double measurement_radius(const CylindricalGrid& grid, std::size_t b, double sphere_size);
-/// Count and porosity in every block's measurement sphere (removed particles ignored).
+/// Fraction of block b's measurement sphere that lies inside the grid (between the well, the
+/// outer radius and the platens), by midpoint quadrature on n^3 cells of its bounding cube.
+double measurement_inside_fraction(const CylindricalGrid& grid, std::size_t b, double sphere_size,
+                                   int n = 32);
+/// Count and porosity in every block's measurement sphere (removed particles ignored). With
+/// `inside_fraction` (one per block) the porosity refers to the part of the sphere inside the
+/// grid, so that the well and the space beyond the platens do not count as pore space.
 std::vector<BlockSample> measure_blocks(const CylindricalGrid& grid,
-                                        const dem::ParticleSystem& particles, double sphere_size);
+                                        const dem::ParticleSystem& particles, double sphere_size,
+                                        const std::vector<double>& inside_fraction = {});
 
 /// Largest relative changes of one update (for the 5 % convergence test of section 3.4.1).
 struct UpdateChange {
@@ -88,6 +97,7 @@ class PermeabilityUpdate {
  private:
   PermeabilityParameters p_;
   const CylindricalGrid& grid_;
+  std::vector<double> inside_;
   std::vector<BlockSample> last_;
   std::vector<double> k0_, phi0_, k_, n_;
   std::vector<double> phi_full_, k_onset_, n_onset_;

@@ -75,9 +75,72 @@ dem::ParticleSystem lattice(double a) {
   return ps;
 }
 
+// The lattice extends beyond the grid, so the spheres are measured whole.
+PermeabilityParameters unclipped() {
+  PermeabilityParameters p;
+  p.clip_to_grid = false;
+  return p;
+}
+
 void scale_about_origin(dem::ParticleSystem& ps, double s) {
   for (std::size_t i = 0; i < ps.size(); ++i)
     ps.set_position(i, s * ps.position(i));
+}
+
+TEST(PermeabilityUpdate, ClippedSpheresSeeTheSamplePorosity) {
+  // A lattice only inside the grid's annulus and slab: spheres of the inner ring reach into the
+  // well and all reach beyond the platens. Clipped to the grid, every block reads the lattice
+  // porosity 1 - (pi/6)(2R/a)^3 within 8 % (the rest is the looser layer of a cubic lattice cut
+  // by the curved walls, 5.7 % at worst); measured whole, they read 37 % off.
+  const CylindricalGrid grid{small_grid()};
+  const double a = 1.05e-3;
+  dem::ParticleSystem ps;
+  for (int ix = -40; ix <= 40; ++ix)
+    for (int iy = -40; iy <= 40; ++iy)
+      for (int iz = 0; iz < 6; ++iz) {
+        const dem::Vec3 x{ix * a, iy * a, 0.5 * a + iz * a};
+        const double r = std::hypot(x.x, x.y);
+        if (r > 0.008 + 0.5 * a && r < 0.024 - 0.5 * a)
+          ps.add(x, 0.5e-3, 2650.0, 1.0e6);
+      }
+  const double phi = 1.0 - M_PI / 6.0 * std::pow(1.0e-3 / a, 3);
+  PermeabilityUpdate clipped(PermeabilityParameters{}, grid);
+  clipped.initialise(ps, 1e-12);
+  PermeabilityUpdate whole(unclipped(), grid);
+  whole.initialise(ps, 1e-12);
+  double worst_clipped = 0.0, worst_whole = 0.0;
+  for (std::size_t b = 0; b < grid.n_blocks(); ++b) {
+    worst_clipped = std::max(worst_clipped, std::abs(clipped.porosity()[b] - phi) / phi);
+    worst_whole = std::max(worst_whole, std::abs(whole.porosity()[b] - phi) / phi);
+  }
+  std::printf("lattice porosity %.4f: worst block error clipped %.3e, whole %.3e\n", phi,
+              worst_clipped, worst_whole);
+  EXPECT_LT(worst_clipped, 0.08);
+  EXPECT_GT(worst_whole, 0.3);
+}
+
+TEST(PermeabilityUpdate, InsideFractionOfKnownCuts) {
+  GridParameters g;
+  g.inner_radius = 0.01;
+  g.outer_radius = 10.0;  // the radial walls far away: only the platens cut
+  g.height = 0.02;
+  g.n_r = 1;
+  g.n_theta = 3;
+  g.n_z = 1;
+  const CylindricalGrid grid{g};
+  // A small sphere (size 0.0625: R = 0.041 m ~ 2 h) at the block centre, r = 5 m: the fraction
+  // inside the slab of height h through its centre is 3 h / (4 R) - h^3 / (16 R^3).
+  const double size = 0.0625;
+  const double rm = measurement_radius(grid, 0, size);
+  const double h = g.height;
+  const double exact = 3.0 * h / (4.0 * rm) - h * h * h / (16.0 * rm * rm * rm);
+  const double f = measurement_inside_fraction(grid, 0, size, 64);
+  std::printf("slab fraction %.5f, exact %.5f\n", f, exact);
+  EXPECT_NEAR(f, exact, 0.01 * exact);
+  GridParameters big = g;
+  big.height = 100.0;
+  big.n_z = 20;
+  EXPECT_NEAR(measurement_inside_fraction(CylindricalGrid{big}, 3 * 10, 0.2), 1.0, 1e-12);
 }
 
 TEST(PermeabilityUpdate, UniformStrainFollowsTortike) {
@@ -85,7 +148,7 @@ TEST(PermeabilityUpdate, UniformStrainFollowsTortike) {
   const double a0 = 1.05e-3;
   for (double a1 : {1.035e-3, 1.02e-3}) {  // compression: the counts do not fall
     dem::ParticleSystem ps = lattice(a0);
-    PermeabilityUpdate up(PermeabilityParameters{}, grid);
+    PermeabilityUpdate up(unclipped(), grid);
     up.initialise(ps, 1e-12);
     scale_about_origin(ps, a1 / a0);
     up.update(ps);
@@ -106,7 +169,7 @@ TEST(PermeabilityUpdate, UniformStrainFollowsTortike) {
 TEST(PermeabilityUpdate, DilationThatLowersTheCountIsSanding) {
   const CylindricalGrid grid{small_grid()};
   dem::ParticleSystem ps = lattice(1.05e-3);
-  PermeabilityUpdate up(PermeabilityParameters{}, grid);
+  PermeabilityUpdate up(unclipped(), grid);
   up.initialise(ps, 1e-12);
   const std::vector<BlockSample> before = up.samples();
   scale_about_origin(ps, 1.10 / 1.05);
@@ -118,7 +181,7 @@ TEST(PermeabilityUpdate, DilationThatLowersTheCountIsSanding) {
 TEST(PermeabilityUpdate, SandingBranchAndFullySanded) {
   const CylindricalGrid grid{small_grid()};
   dem::ParticleSystem ps = lattice(1.05e-3);
-  PermeabilityParameters pp;
+  const PermeabilityParameters pp = unclipped();
   PermeabilityUpdate up(pp, grid);
   up.initialise(ps, 0.6 * kDarcy);
   const std::vector<BlockSample> before = up.samples();
