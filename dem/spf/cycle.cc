@@ -26,6 +26,9 @@ void CycleParameters::declare_parameters(dem::ParameterSchema& s) {
   s.declare_bool("steady flow", false,
                  "Solve the flow for its steady state at each iteration instead of advancing it "
                  "over the DEM time of the iteration.");
+  s.declare_selection("seepage force", "centre gradient", {"centre gradient", "pole pressures"},
+                      "Eq. 3.18 as -V grad P at the particle centre, or from the pressures at "
+                      "its six poles.");
   s.leave_subsection();
   s.leave_subsection();
 }
@@ -38,6 +41,14 @@ void CycleParameters::parse_parameters(const dem::ParameterValues& v_in) {
   tolerance = v.get_real("tolerance");
   max_iterations = static_cast<int>(v.get_integer("maximum iterations"));
   steady_flow = v.get_bool("steady flow");
+  const std::string method = v.get_text("seepage force");
+  if (method == "centre gradient")
+    seepage = SeepageMethod::gradient;
+  else if (method == "pole pressures")
+    seepage = SeepageMethod::poles;
+  else
+    throw dem::InputError("SPF/Coupling cycle/seepage force", method,
+                          "centre gradient or pole pressures");
   check();
 }
 
@@ -53,7 +64,11 @@ void CycleParameters::check() const {
 
 SpfCycle::SpfCycle(dem::Simulation& sim, DarcyFlow& flow,
                    const PermeabilityParameters& permeability, const CycleParameters& cycle)
-    : sim_(sim), flow_(flow), p_(cycle), update_(permeability, flow.grid()), seepage_(flow) {
+    : sim_(sim),
+      flow_(flow),
+      p_(cycle),
+      update_(permeability, flow.grid()),
+      seepage_(flow, cycle.seepage) {
   p_.check();
   sim_.add_coupling(&seepage_);
 }

@@ -28,6 +28,7 @@ struct CycleParameters {
   double tolerance = 0.05;  ///< convergence on counts, k and phi per block (section 3.4.1)
   int max_iterations = 100;
   bool steady_flow = false;
+  SeepageMethod seepage = SeepageMethod::gradient;  ///< how Eq. 3.18 is evaluated
 };
 
 struct IterationReport {

@@ -150,6 +150,10 @@ TEST(SpfCycle, RejectsBadParameters) {
   cp.parse_parameters(v);
   EXPECT_EQ(cp.dem_steps, 10000);
   EXPECT_DOUBLE_EQ(cp.tolerance, 0.05);
+  EXPECT_EQ(cp.seepage, SeepageMethod::gradient);
+  v.set("SPF/Coupling cycle/seepage force", "pole pressures");
+  cp.parse_parameters(v);
+  EXPECT_EQ(cp.seepage, SeepageMethod::poles);
 }
 
 }  // namespace

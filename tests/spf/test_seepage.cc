@@ -5,11 +5,14 @@
 //   gradient, at the middle of a block in theta, within 1 % from 36 sectors;
 // - a fixed simple cubic packing in uniform gradients along x, y and z: total seepage force =
 //   solid volume x gradient within 5 %;
-// - the coupling replaces its own contribution in the external-force arrays at every call.
+// - the coupling replaces its own contribution in the external-force arrays at every call;
+// - forces do not depend on the thread count or on the particle order.
 #include <gtest/gtest.h>
 
+#include <omp.h>
 #include <cmath>
 #include <functional>
+
 #include <random>
 
 #include "dem/spf/seepage.h"
@@ -201,6 +204,39 @@ TEST(Seepage, CouplingReplacesItsOwnContribution) {
   coupling.apply(ps, 2e-7, 1e-7);
   EXPECT_NEAR(ps.efz[1], 0.0, 1e-15);
   EXPECT_NEAR(ps.efz[0], f, 1e-12 * std::abs(f));
+}
+
+TEST(Seepage, SameForcesForAnyThreadCountAndOrder) {
+  DarcyFlow flow(GridParameters{}, FlowParameters{});
+  flow.solve_steady();
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> ur(0.009, 0.079), ut(0.0, 2 * M_PI), uz(0.001, 0.014);
+  std::vector<dem::Vec3> x(2000);
+  for (auto& p : x) {
+    const double r = ur(rng), t = ut(rng);
+    p = {r * std::cos(t), r * std::sin(t), uz(rng)};
+  }
+  auto run = [&](int threads, bool reversed) {
+    dem::ParticleSystem ps;
+    for (std::size_t m = 0; m < x.size(); ++m)
+      ps.add(x[reversed ? x.size() - 1 - m : m], 0.5e-3, 2650.0, 1.0e6);
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    SeepageCoupling coupling(flow);
+    coupling.apply(ps, 0.0, 1e-7);
+    omp_set_num_threads(before);
+    std::vector<dem::Vec3> f(x.size());  // by position index in x
+    for (std::size_t i = 0; i < ps.size(); ++i)
+      f[reversed ? x.size() - 1 - i : i] = {ps.efx[i], ps.efy[i], ps.efz[i]};
+    return f;
+  };
+  const auto a = run(1, false), b = run(2, false), c = run(2, true);
+  for (std::size_t m = 0; m < x.size(); ++m) {
+    EXPECT_EQ(a[m].x, b[m].x);
+    EXPECT_EQ(a[m].y, b[m].y);
+    EXPECT_EQ(a[m].z, c[m].z);
+    EXPECT_EQ(a[m].x, c[m].x);
+  }
 }
 
 }  // namespace
