@@ -10,6 +10,7 @@
 #include "bridge/verify/verification.h"
 #include "dem/core/particles.h"
 #include "dem/spf/darcy_flow.h"
+#include "dem/spf/permeability.h"
 #include "dem/spf/seepage.h"
 
 namespace sandbridge::bridge {
@@ -126,6 +127,47 @@ std::vector<VerificationRow> seepage_forces() {
   return rows;
 }
 
+std::vector<VerificationRow> permeability_laws() {
+  std::vector<VerificationRow> rows;
+  // Eq. 3.19 by hand: (1 - 0.02/0.25)^3 / (1 - 0.02) = 0.778688 / 0.98.
+  rows.push_back(relative_row("Eq. 3.19, phi_0 0.25, eps_v -0.02: k/k_0 [1]",
+                              spf::kozeny_carman_tortike(1.0, 0.25, -0.02), 0.778688 / 0.98, 1e-12,
+                              "thesis Eq. 3.19 (Tortike 1991), by hand"));
+  // Eq. 3.22-3.23 by hand: 0.6 D + 99.4 D x (0.55 - 0.25)/(0.85 - 0.25) = 50.3 D; n = 0.6.
+  rows.push_back(relative_row("Eq. 3.22, k_0 0.6 D, phi 0.25 -> 0.55: k [D]",
+                              spf::sanding_permeability(0.6, 100.0, 0.25, 0.55, 0.85), 50.3, 1e-12,
+                              "thesis Eq. 3.22, by hand"));
+  rows.push_back(relative_row("Eq. 3.23, n_0 0.25, phi 0.25 -> 0.55: n [1]",
+                              spf::sanding_porosity(0.25, 0.95, 0.25, 0.55, 0.85), 0.6, 1e-12,
+                              "thesis Eq. 3.23, by hand"));
+  return rows;
+}
+
+std::vector<VerificationRow> transient_mass_balance() {
+  spf::GridParameters g;
+  spf::FlowParameters f;
+  spf::DarcyFlow flow(g, f);
+  const std::size_t nb = flow.grid().n_blocks();
+  std::vector<double> k(nb), rate(nb);
+  for (std::size_t b = 0; b < nb; ++b) {
+    k[b] = f.permeability * (1.0 + 0.5 * std::sin(0.7 * static_cast<double>(b)));
+    rate[b] = 1.0e-3 * std::cos(0.3 * static_cast<double>(b));
+  }
+  flow.set_permeability(k);
+  flow.set_porosity_rate(rate);
+  flow.set_uniform_pressure(0.0);
+  double worst = 0.0;
+  for (int s = 0; s < 20; ++s) {
+    flow.advance(2.0e-8);
+    const spf::BoundaryFluxes& q = flow.boundary_fluxes();
+    const double scale = std::abs(q.well) + std::abs(q.outer) + std::abs(flow.storage_rate());
+    worst =
+        std::max(worst, std::abs(flow.storage_rate() + flow.porosity_source() + q.total()) / scale);
+  }
+  return {absolute_row("transient mass balance residual / flux scale [1] (9 x 18 x 2, 20 steps)",
+                       worst, 0.0, 1e-10, "storage change + outflow = -integral of d(phi)/dt")};
+}
+
 }  // namespace
 
 std::vector<VerificationCase> spf_verification_cases() {
@@ -138,6 +180,14 @@ std::vector<VerificationCase> spf_verification_cases() {
        "SPF seepage forces (Eq. 3.18) in uniform pressure gradients: one particle and a simple "
        "cubic packing against -V grad P",
        seepage_forces},
+      {"spf-permeability-laws",
+       "SPF permeability update: Kozeny-Carman after Tortike (Eq. 3.19) and the sanding "
+       "interpolation (Eq. 3.22-3.23) against values worked by hand",
+       permeability_laws},
+      {"spf-transient-mass-balance",
+       "SPF Darcy grid, implicit Euler with heterogeneous permeability and porosity sources: "
+       "storage change plus boundary outflow equals the porosity source",
+       transient_mass_balance},
   };
 }
 
