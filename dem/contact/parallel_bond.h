@@ -54,12 +54,31 @@ inline BondStress parallel_bond_stress(const BondProperties& b, const BondState&
 /// Rotates a vector lying in the old contact plane into the plane normal to n, keeping its
 /// length.
 inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n) {
+  const double q = dot(v, n);
+  if (q == 0.0) return v;
   const double before = norm2(v);
-  if (before == 0.0)
-    return v;
-  Vec3 w = v - dot(v, n) * n;
+  const Vec3 w = v - q * n;
+  // Scale sqrt(b / a) = 1 / sqrt(1 - eps), eps = q^2 / b: a series for the tiny turn of one step
+  // (accurate to 1e-12 below eps = 1e-4), the square root otherwise.
+  const float eps = static_cast<float>(q * q) / static_cast<float>(before);
+  if (eps < 1.0e-4f) {
+    const double e = static_cast<double>(eps);
+    return (1.0 + e * (0.5 + 0.375 * e)) * w;
+  }
   const double after = norm2(w);
   return after > 0.0 ? std::sqrt(before / after) * w : w;
+}
+
+/// Failure test equivalent to comparing parallel_bond_stress with the strengths, without square
+/// roots: |M_s| R/I >= sigma_c + F_n/A and |F_s|/A >= tau_c - |M_n| R/J compared squared.
+inline BondFailure parallel_bond_failure(const BondProperties& b, const BondState& s) {
+  const double rhs_t = b.normal_strength + s.fn / b.area();
+  const double k_t = b.radius / b.inertia();
+  if (rhs_t <= 0.0 || norm2(s.ms) * k_t * k_t >= rhs_t * rhs_t) return BondFailure::tension;
+  const double rhs_s = b.shear_strength - std::abs(s.mn) * b.radius / b.polar_inertia();
+  const double a = b.area();
+  if (rhs_s <= 0.0 || norm2(s.fs) >= rhs_s * rhs_s * a * a) return BondFailure::shear;
+  return BondFailure::none;
 }
 
 /// One increment of the bond (Potyondy & Cundall 2004, Eq. 7-8 there): v_rel is the velocity of
@@ -78,12 +97,7 @@ inline BondFailure parallel_bond_update(const BondProperties& b, const Vec3& n, 
   s.fs -= (b.shear_stiffness * a * dt) * vt;   // dF_s = -ks_bar A dU_s
   s.mn -= b.shear_stiffness * j * wn * dt;     // dM_n = -ks_bar J dtheta_n
   s.ms -= (b.normal_stiffness * i * dt) * wt;  // dM_s = -kn_bar I dtheta_s
-  const BondStress st = parallel_bond_stress(b, s);
-  if (st.sigma_max >= b.normal_strength)
-    return BondFailure::tension;
-  if (st.tau_max >= b.shear_strength)
-    return BondFailure::shear;
-  return BondFailure::none;
+  return parallel_bond_failure(b, s);
 }
 
 /// Parameters of the bonds created in a sample.

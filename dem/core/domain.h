@@ -34,16 +34,24 @@ class Domain {
 
   /// Nearest periodic image of a separation vector.
   Vec3 minimum_image(Vec3 d) const {
-    if (periodic_[0])
-      d.x -= L_.x * std::nearbyint(d.x / L_.x);
-    if (periodic_[1])
-      d.y -= L_.y * std::nearbyint(d.y / L_.y);
-    if (periodic_[2])
-      d.z -= L_.z * std::nearbyint(d.z / L_.z);
+    if (periodic_[0]) d.x = wrap(d.x, L_.x);
+    if (periodic_[1]) d.y = wrap(d.y, L_.y);
+    if (periodic_[2]) d.z = wrap(d.z, L_.z);
     return d;
   }
 
  private:
+  // Separations within one box length of the nearest image (the usual case: positions are
+  // wrapped at every neighbour-list build) need a comparison, not a division.
+  static double wrap(double d, double L) {
+    if (d > 0.5 * L) {
+      d -= L;
+    } else if (d < -0.5 * L) {
+      d += L;
+    }
+    if (std::abs(d) > 0.5 * L) d -= L * std::nearbyint(d / L);
+    return d;
+  }
   Vec3 lower_{0, 0, 0}, upper_{1, 1, 1}, L_{1, 1, 1};
   std::array<bool, 3> periodic_{false, false, false};
   std::array<Vec3, 27> shifts_{};

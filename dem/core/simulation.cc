@@ -408,7 +408,7 @@ void Simulation::compute_bond_forces() {
         continue;
       const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
       const Vec3 d = domain_.minimum_image(p.position(j) - p.position(i));
-      const double dist = norm(d);
+      const double dist = std::sqrt(norm2(d));
       const Vec3 nrm = (1.0 / dist) * d;
       const double overlap = p.radius[i] + p.radius[j] - dist;
       const double ai = p.radius[i] - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;

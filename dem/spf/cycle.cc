@@ -98,8 +98,10 @@ IterationReport SpfCycle::iterate() {
   r.flow_seconds = seconds_since(t0);
 
   t0 = std::chrono::steady_clock::now();
+  const double seepage_before = seepage_.seconds();
   sim_.step(p_.dem_steps);  // the seepage coupling acts at every step
   r.dem_seconds = seconds_since(t0);
+  r.seepage_seconds = seepage_.seconds() - seepage_before;
 
   t0 = std::chrono::steady_clock::now();
   r.change = update_.update(sim_.particles());

@@ -34,9 +34,10 @@ struct CycleParameters {
 struct IterationReport {
   int iteration = 0;
   UpdateChange change;
-  BoundaryFluxes fluxes;      ///< of the flow solve of this iteration (m^3/s)
-  double flow_seconds = 0.0;  ///< wall-clock time of the flow solve
-  double dem_seconds = 0.0;   ///< of the DEM steps (seepage forces included)
+  BoundaryFluxes fluxes;         ///< of the flow solve of this iteration (m^3/s)
+  double flow_seconds = 0.0;     ///< wall-clock time of the flow solve
+  double dem_seconds = 0.0;      ///< of the DEM steps (seepage forces included)
+  double seepage_seconds = 0.0;  ///< of the seepage forces within the DEM steps
   double update_seconds = 0.0;
   bool converged = false;
 };

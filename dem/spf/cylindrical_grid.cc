@@ -136,6 +136,10 @@ BlockLocation CylindricalGrid::locate(const dem::Vec3& x) const {
   if (t < 0.0)
     t += 2.0 * M_PI;
   loc.theta = t;
+  if (loc.r > 0.0) {
+    loc.cos_theta = dx / loc.r;
+    loc.sin_theta = dy / loc.r;
+  }
   // Radial block: the last node not above r, clamped to the grid.
   const auto it = std::upper_bound(r_.begin(), r_.end(), loc.r);
   const std::ptrdiff_t ir = (it - r_.begin()) - 1;
@@ -186,7 +190,7 @@ dem::Vec3 CylindricalGrid::gradient(const std::vector<double>& nodal, const dem:
   const double r_safe = std::max(loc.r, 1.0e-3 * p_.inner_radius);
   const double dp_dt = d_eta / (d_theta_ * r_safe);  // (1/r) dP/dtheta
   const double dp_dz = d_zeta / dz_;
-  const double c = std::cos(loc.theta), s = std::sin(loc.theta);
+  const double c = loc.cos_theta, s = loc.sin_theta;
   return {c * dp_dr - s * dp_dt, s * dp_dr + c * dp_dt, dp_dz};
 }
 

@@ -45,6 +45,7 @@ struct BlockLocation {
   std::size_t i = 0, j = 0, k = 0;
   double xi = 0.0, eta = 0.0, zeta = 0.0;
   double r = 0.0, theta = 0.0;
+  double cos_theta = 1.0, sin_theta = 0.0;
 };
 
 class CylindricalGrid {

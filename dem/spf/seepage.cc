@@ -1,6 +1,7 @@
 #include "dem/spf/seepage.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace sandbridge::spf {
@@ -17,6 +18,7 @@ dem::Vec3 seepage_force(const CylindricalGrid& grid, const std::vector<double>& 
 }
 
 void SeepageCoupling::apply(dem::ParticleSystem& ps, double /*time*/, double /*dt*/) {
+  const auto t0 = std::chrono::steady_clock::now();
   ps.enable_external_force();
   const CylindricalGrid& grid = flow_.grid();
   const std::vector<double>& p = flow_.pressure();
@@ -45,6 +47,7 @@ void SeepageCoupling::apply(dem::ParticleSystem& ps, double /*time*/, double /*d
     sz += f.z;
   }
   total_ = {sx, sy, sz};
+  seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 }  // namespace sandbridge::spf

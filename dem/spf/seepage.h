@@ -41,12 +41,15 @@ class SeepageCoupling : public dem::ForceCoupling {
 
   /// Sum of the seepage forces applied at the last call (N).
   dem::Vec3 total_force() const { return total_; }
+  /// Wall-clock time spent in apply() so far (s), for the timing split of a coupled step.
+  double seconds() const { return seconds_; }
 
  private:
   const DarcyFlow& flow_;
   SeepageMethod method_;
   std::vector<dem::Vec3> applied_;  // by particle id
   dem::Vec3 total_{};
+  double seconds_ = 0.0;
 };
 
 }  // namespace sandbridge::spf
