@@ -105,6 +105,8 @@ TEST(SpfCycle, FixedPackingConvergesAtOnce) {
   EXPECT_NEAR(reports[0].fluxes.well, q, 1e-10 * q);
   EXPECT_GE(reports[0].flow_seconds, 0.0);
   EXPECT_GT(reports[0].dem_seconds, 0.0);
+  EXPECT_GT(reports[0].seepage_seconds, 0.0);
+  EXPECT_LT(reports[0].seepage_seconds, reports[0].dem_seconds);
   EXPECT_EQ(flow.n_factorisations(), 1);
 }
 
@@ -135,9 +137,9 @@ TEST(SpfCycle, FreePackingChangesTheBlocks) {
   for (const IterationReport& r : reports)
     std::printf(
         "iteration %d: change counts %.3f k %.3f phi %.3f, well rate %.3e m^3/s, flow %.4f s, "
-        "DEM %.4f s\n",
+        "DEM %.4f s (seepage %.4f s)\n",
         r.iteration, r.change.particles, r.change.permeability, r.change.porosity, r.fluxes.well,
-        r.flow_seconds, r.dem_seconds);
+        r.flow_seconds, r.dem_seconds, r.seepage_seconds);
 }
 
 TEST(SpfCycle, RejectsBadParameters) {
