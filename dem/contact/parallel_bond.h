@@ -55,7 +55,8 @@ inline BondStress parallel_bond_stress(const BondProperties& b, const BondState&
 /// length.
 inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n) {
   const double q = dot(v, n);
-  if (q == 0.0) return v;
+  if (q == 0.0)
+    return v;
   const double before = norm2(v);
   const Vec3 w = v - q * n;
   // Scale sqrt(b / a) = 1 / sqrt(1 - eps), eps = q^2 / b: a series for the tiny turn of one step
@@ -70,22 +71,27 @@ inline Vec3 rotate_into_plane(const Vec3& v, const Vec3& n) {
 }
 
 /// Failure test equivalent to comparing parallel_bond_stress with the strengths, without square
-/// roots: |M_s| R/I >= sigma_c + F_n/A and |F_s|/A >= tau_c - |M_n| R/J compared squared.
+/// roots or divisions: with R A / I = 4 / R and R A / J = 2 / R,
+/// sigma_max >= sigma_c  <=>  4 |M_s| >= R (sigma_c A + F_n),
+/// tau_max >= tau_c      <=>  R |F_s| >= R tau_c A - 2 |M_n|, compared squared.
 inline BondFailure parallel_bond_failure(const BondProperties& b, const BondState& s) {
-  const double rhs_t = b.normal_strength + s.fn / b.area();
-  const double k_t = b.radius / b.inertia();
-  if (rhs_t <= 0.0 || norm2(s.ms) * k_t * k_t >= rhs_t * rhs_t) return BondFailure::tension;
-  const double rhs_s = b.shear_strength - std::abs(s.mn) * b.radius / b.polar_inertia();
-  const double a = b.area();
-  if (rhs_s <= 0.0 || norm2(s.fs) >= rhs_s * rhs_s * a * a) return BondFailure::shear;
+  const double a = b.area(), r = b.radius;
+  const double rhs_t = r * (b.normal_strength * a + s.fn);
+  if (rhs_t <= 0.0 || 16.0 * norm2(s.ms) >= rhs_t * rhs_t)
+    return BondFailure::tension;
+  const double rhs_s = r * b.shear_strength * a - 2.0 * std::abs(s.mn);
+  if (rhs_s <= 0.0 || r * r * norm2(s.fs) >= rhs_s * rhs_s)
+    return BondFailure::shear;
   return BondFailure::none;
 }
 
 /// One increment of the bond (Potyondy & Cundall 2004, Eq. 7-8 there): v_rel is the velocity of
 /// i's contact point relative to j's, w_rel = w_i - w_j, over dt. Updates `state` and returns
 /// the failure mode given the stresses after the update (tension checked first).
-inline BondFailure parallel_bond_update(const BondProperties& b, const Vec3& n, const Vec3& v_rel,
-                                        const Vec3& w_rel, double dt, BondState& s) {
+[[gnu::always_inline]] inline BondFailure parallel_bond_update(const BondProperties& b,
+                                                               const Vec3& n, const Vec3& v_rel,
+                                                               const Vec3& w_rel, double dt,
+                                                               BondState& s) {
   const double a = b.area(), i = b.inertia(), j = b.polar_inertia();
   const double vn = dot(v_rel, n);
   const Vec3 vt = v_rel - vn * n;
