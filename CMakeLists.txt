@@ -75,6 +75,7 @@ endif()
 # ---- Modules --------------------------------------------------------------------------------------
 add_subdirectory(dem)
 add_subdirectory(dem/spf)
+add_subdirectory(dem/io)
 add_subdirectory(fem)
 add_subdirectory(bridge)
 add_subdirectory(apps)

@@ -26,6 +26,7 @@ const Subcommand subcommands[] = {
     {"verify", "run the built-in verification cases against closed forms",
      sandbridge::apps::verify_command},
     {"params", "print the full parameter reference", sandbridge::apps::params_command},
+    {"bench", "benchmarks: throughput and memory of the engines", sandbridge::apps::bench_command},
 };
 
 void print_help() {

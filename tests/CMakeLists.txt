@@ -2,6 +2,7 @@
 include(GoogleTest)
 add_subdirectory(dem)
 add_subdirectory(spf)
+add_subdirectory(dem_io)
 add_subdirectory(fem)
 add_subdirectory(bridge)
 add_subdirectory(apps)
