@@ -20,7 +20,7 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$repo"
 
 # The scene that `demo` runs: the most complete scene the program has.
-default_case=cases/risnes-analytic/risnes-analytic.prm
+default_case=cases/fem-wellbore/fem-wellbore.prm
 build_dir=build/release
 jobs=$(nproc 2>/dev/null || echo 2)
 
