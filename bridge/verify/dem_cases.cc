@@ -7,6 +7,8 @@
 #include "dem/contact/kernels.h"
 #include "dem/contact/parallel_bond.h"
 #include "dem/core/simulation.h"
+#include "dem/measure/measurement.h"
+#include "dem/packing/box_sample.h"
 #include "dem/verify/impact.h"
 
 namespace sandbridge::bridge {
@@ -143,6 +145,53 @@ std::vector<VerificationRow> parallel_bond() {
   return rows;
 }
 
+std::vector<VerificationRow> simple_cubic_porosity() {
+  // 16^3 touching spheres; a measurement sphere of 6 spacings at the centre of a cell.
+  dem::Simulation sim;
+  const double r = 0.5e-3, a = 2 * r;
+  for (int i = 0; i < 16; ++i)
+    for (int j = 0; j < 16; ++j)
+      for (int k = 0; k < 16; ++k)
+        sim.add_particle({i * a, j * a, k * a}, r, kDensity);
+  sim.setup();
+  const dem::Measurement m = dem::measure(sim, {{7.5 * a, 7.5 * a, 7.5 * a}, 6.0 * a});
+  return {relative_row("porosity [1]", m.porosity, 1.0 - M_PI / 6.0, 0.01,
+                       "simple cubic packing, 1 - pi/6")};
+}
+
+std::vector<VerificationRow> lattice_average_stress() {
+  // A simple cubic lattice of 8^3 spheres between six servo walls (0.2, 0.2, 0.3 MPa): the
+  // servo reaches its targets and the measurement sphere's stress (Eq. 4.24) equals the walls'.
+  dem::Simulation sim;
+  const double r = 0.5e-3, a = 2 * r;
+  sim.contact().contact_modulus = 1.0e6 / (4.0 * r);
+  sim.contact().friction = 0.0;
+  sim.integration().local_damping = 0.7;
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j)
+      for (int k = 0; k < 8; ++k)
+        sim.add_particle({(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a}, r, kDensity);
+  const dem::Vec3 lo{0, 0, 0}, hi{8 * a, 8 * a, 8 * a};
+  const std::size_t first = dem::add_box_walls(sim, lo, hi, 1.0e6, 0.0);
+  sim.setup();
+  const dem::ConsolidationResult c =
+      dem::consolidate_box(sim, first, {2e5, 2e5, 3e5}, 0.01, 0.01, 50000);
+  const dem::Measurement m = dem::measure(sim, {0.5 * (lo + hi), 2.6 * a});
+  std::vector<VerificationRow> rows;
+  const char* axis[3] = {"x", "y", "z"};
+  for (int d = 0; d < 3; ++d) {
+    const double target = d < 2 ? 2e5 : 3e5;
+    const double wall = 0.5 * (c.wall_stress[static_cast<std::size_t>(2 * d)] +
+                               c.wall_stress[static_cast<std::size_t>(2 * d + 1)]);
+    rows.push_back(relative_row(std::string("wall stress ") + axis[d] + " [Pa]", wall, target, 0.01,
+                                "servo target"));
+    rows.push_back(relative_row(std::string("measured sigma_") + axis[d] + axis[d] + " [Pa]",
+                                m.stress[static_cast<std::size_t>(4 * d)], wall, 0.05,
+                                "wall stress (Eq. 4.24)"));
+  }
+  return rows;
+}
+
 }  // namespace
 
 std::vector<VerificationCase> dem_verification_cases() {
@@ -161,6 +210,13 @@ std::vector<VerificationCase> dem_verification_cases() {
       {"dem-parallel-bond",
        "Parallel bond in pure tension and pure bending: force, moment and failure step.",
        parallel_bond},
+      {"dem-porosity",
+       "Measurement sphere in a simple cubic packing: porosity from exact intersection volumes.",
+       simple_cubic_porosity},
+      {"dem-average-stress",
+       "Simple cubic lattice between servo walls: servo targets and the average stress of a "
+       "measurement sphere.",
+       lattice_average_stress},
   };
 }
 
