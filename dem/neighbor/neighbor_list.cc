@@ -228,29 +228,25 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
     nb.end = static_cast<std::uint32_t>(std::min(n, (b + 1) * block_used_));
     const std::uint32_t m_local = nb.end - nb.begin;
     nb.start.assign(m_local + 1, 0);
+    // One visit of the cells per particle: candidates go to a scratch list, sorted by partner.
+    std::vector<std::pair<std::uint32_t, std::uint8_t>> found;
+    std::vector<std::uint32_t> partner;
+    std::vector<std::uint8_t> shift;
+    partner.reserve(static_cast<std::size_t>(m_local) * 6);
+    shift.reserve(static_cast<std::size_t>(m_local) * 6);
     for (std::uint32_t i = nb.begin; i < nb.end; ++i) {
-      std::uint32_t count = 0;
-      visit(i, [&](std::uint32_t, std::uint8_t) { ++count; });
-      nb.start[i - nb.begin + 1] = nb.start[i - nb.begin] + count;
+      found.clear();
+      visit(i, [&](std::uint32_t j, std::uint8_t sh) { found.emplace_back(j, sh); });
+      std::sort(found.begin(), found.end());
+      for (const auto& [j, sh] : found) {
+        partner.push_back(j);
+        shift.push_back(sh);
+      }
+      nb.start[i - nb.begin + 1] = static_cast<std::uint32_t>(partner.size());
     }
     const std::uint32_t n_new = nb.start[m_local];
-    nb.partner.resize(n_new);
-    nb.shift.resize(n_new);
-    for (std::uint32_t i = nb.begin; i < nb.end; ++i) {
-      const std::uint32_t first = nb.start[i - nb.begin];
-      std::uint32_t k = first;
-      visit(i, [&](std::uint32_t j, std::uint8_t s) {
-        // Insertion keeps the segment sorted by partner.
-        std::uint32_t m = k++;
-        while (m > first && nb.partner[m - 1] > j) {
-          nb.partner[m] = nb.partner[m - 1];
-          nb.shift[m] = nb.shift[m - 1];
-          --m;
-        }
-        nb.partner[m] = j;
-        nb.shift[m] = s;
-      });
-    }
+    nb.partner.assign(partner.begin(), partner.end());
+    nb.shift.assign(shift.begin(), shift.end());
     nb.shear.assign(n_new, Vec3{});
     if (b < old_blocks.size()) {
       NeighborBlock& ob = old_blocks[b];
