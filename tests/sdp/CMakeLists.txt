@@ -1,0 +1,4 @@
+# SDP water-element kernels (link sandbridge_sdp).
+add_executable(test_sdp test_water_element.cc)
+target_link_libraries(test_sdp PRIVATE sandbridge_sdp GTest::gtest_main sandbridge_warnings)
+gtest_discover_tests(test_sdp DISCOVERY_TIMEOUT 60)
