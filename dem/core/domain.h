@@ -34,9 +34,12 @@ class Domain {
 
   /// Nearest periodic image of a separation vector.
   Vec3 minimum_image(Vec3 d) const {
-    if (periodic_[0]) d.x = wrap(d.x, L_.x);
-    if (periodic_[1]) d.y = wrap(d.y, L_.y);
-    if (periodic_[2]) d.z = wrap(d.z, L_.z);
+    if (periodic_[0])
+      d.x = wrap(d.x, L_.x);
+    if (periodic_[1])
+      d.y = wrap(d.y, L_.y);
+    if (periodic_[2])
+      d.z = wrap(d.z, L_.z);
     return d;
   }
 
@@ -49,7 +52,8 @@ class Domain {
     } else if (d < -0.5 * L) {
       d += L;
     }
-    if (std::abs(d) > 0.5 * L) d -= L * std::nearbyint(d / L);
+    if (std::abs(d) > 0.5 * L)
+      d -= L * std::nearbyint(d / L);
     return d;
   }
   Vec3 lower_{0, 0, 0}, upper_{1, 1, 1}, L_{1, 1, 1};

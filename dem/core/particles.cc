@@ -53,6 +53,28 @@ void ParticleSystem::set_spin(std::size_t i, const Vec3& w) {
   wz[i] = w.z;
 }
 
+namespace {
+template <class Array>
+void apply_order(Array& a, const std::vector<std::uint32_t>& order) {
+  if (a.empty())
+    return;
+  Array b(a.size());
+  for (std::size_t k = 0; k < order.size(); ++k)
+    b[k] = a[order[k]];
+  a.swap(b);
+}
+}  // namespace
+
+void ParticleSystem::permute(const std::vector<std::uint32_t>& order) {
+  for (auto* v :
+       {&x,  &y,  &z,  &vx,  &vy,  &vz,  &wx,     &wy,   &wz,       &fx,          &fy,       &fz,
+        &tx, &ty, &tz, &efx, &efy, &efz, &radius, &mass, &inv_mass, &inv_inertia, &stiffness})
+    apply_order(*v, order);
+  apply_order(material, order);
+  apply_order(flags, order);
+  apply_order(id, order);
+}
+
 void ParticleSystem::enable_external_force() {
   if (has_external_force())
     return;

@@ -50,6 +50,9 @@ class ParticleSystem {
 
   double total_mass() const;
 
+  /// Reorders every array: the particle now at index k is the one that was at order[k].
+  void permute(const std::vector<std::uint32_t>& order);
+
   // Kinematics (m, m/s, rad/s).
   ParticleArray<double> x, y, z;
   ParticleArray<double> vx, vy, vz;

@@ -218,6 +218,77 @@ void Simulation::step(long n) {
   }
 }
 
+void Simulation::reorder_spatially() {
+  ParticleSystem& p = particles_;
+  const std::size_t n = p.size();
+  if (n < 2)
+    return;
+  // Cell keys on a grid of about one largest diameter.
+  double r_max = 0.0;
+  Vec3 lo{1e300, 1e300, 1e300};
+  for (std::size_t i = 0; i < n; ++i) {
+    r_max = std::max(r_max, p.radius[i]);
+    lo = {std::min(lo.x, p.x[i]), std::min(lo.y, p.y[i]), std::min(lo.z, p.z[i])};
+  }
+  const double cell = 2.0 * r_max;
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto c = [&](double v, double l) {
+      return static_cast<std::uint64_t>(std::max(0.0, std::floor((v - l) / cell)));
+    };
+    key[i] = (c(p.z[i], lo.z) << 42) | (c(p.y[i], lo.y) << 21) | c(p.x[i], lo.x);
+  }
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i)
+    order[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  std::vector<std::uint32_t> new_index(n);
+  for (std::size_t k = 0; k < n; ++k)
+    new_index[order[k]] = static_cast<std::uint32_t>(k);
+  // Histories by new index; the history of (j, i) is minus that of (i, j).
+  struct Saved {
+    std::uint32_t i, j;
+    Vec3 shear;
+  };
+  std::vector<Saved> saved;
+  neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t, const Vec3& h) {
+    if (h.x == 0.0 && h.y == 0.0 && h.z == 0.0)
+      return;
+    const std::uint32_t a = new_index[i], b = new_index[j];
+    saved.push_back(a < b ? Saved{a, b, h} : Saved{b, a, -h});
+  });
+  p.permute(order);
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    // Bond state is kept from i's side: swapping the ends negates it.
+    std::uint32_t i = new_index[bonds_.i[b]], j = new_index[bonds_.j[b]];
+    if (i > j) {
+      std::swap(i, j);
+      BondState& s = bonds_.state[b];
+      s.fs = -s.fs;
+      s.ms = -s.ms;
+      s.mn = -s.mn;
+    }
+    bonds_.i[b] = i;
+    bonds_.j[b] = j;
+  }
+  for (auto& w : wall_shear_) {
+    if (w.size() != n)
+      continue;
+    std::vector<Vec3> v(n);
+    for (std::size_t k = 0; k < n; ++k)
+      v[k] = w[order[k]];
+    w.swap(v);
+  }
+  neighbors_.clear();
+  neighbors_.build(p, domain_);
+  for (const Saved& s : saved)
+    if (Vec3* h = neighbors_.find(s.i, s.j))
+      *h = s.shear;
+  ensure_buffers();
+  max_displacement2_ = -1.0;
+}
+
 void Simulation::find_contacts() {
   const bool rebuild = max_displacement2_ >= 0.0 && neighbors_.built_for(particles_.size())
                            ? max_displacement2_ > 0.25 * neighbors_.skin() * neighbors_.skin()

@@ -107,6 +107,9 @@ class Simulation {
   long n_steps() const { return n_steps_; }
 
   void step(long n = 1);
+  /// Renumbers the particles along the cells of the neighbour grid (z, y, x) for memory
+  /// locality, carrying contact histories, bonds and wall histories over. Stable ids stay.
+  void reorder_spatially();
   /// Call after moving particles by hand between steps: the next step checks the Verlet
   /// criterion from the positions instead of the displacement tracked by the integrator.
   void invalidate_neighbors() { max_displacement2_ = -1.0; }

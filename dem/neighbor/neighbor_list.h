@@ -57,6 +57,14 @@ class NeighborList {
   std::vector<NeighborBlock>& blocks() { return blocks_; }
   /// The tangential history of pair (i, j), or nullptr when the pair is not in the list.
   const Vec3* find(std::uint32_t i, std::uint32_t j) const;
+  Vec3* find(std::uint32_t i, std::uint32_t j) {
+    return const_cast<Vec3*>(static_cast<const NeighborList&>(*this).find(i, j));
+  }
+  /// Forgets the list (the next build starts without histories).
+  void clear() {
+    blocks_.clear();
+    built_ = false;
+  }
   /// Visits every pair: f(i, j, shift_index, shear_history).
   template <class F>
   void for_each_pair(F&& f) const {

@@ -119,3 +119,56 @@ TEST(NeighborList, HistoryCarriesOverARebuild) {
 
 }  // namespace
 }  // namespace sandbridge::dem
+
+namespace sandbridge::dem {
+namespace {
+
+// Renumbering the particles in space must not change the motion beyond round-off.
+TEST(Reorder, SpatialRenumberingKeepsTheTrajectory) {
+  auto make = [](Simulation& sim) {
+    const double R = 0.5e-3, a = 1.998 * R;
+    sim.domain().set({0, 0, 0}, {8 * a, 8 * a, 8 * a}, {true, true, true});
+    sim.contact().contact_modulus = 1.4e7 / (2.0 * R);
+    sim.contact().friction = 0.5;
+    sim.contact().restitution = 0.5;
+    sim.integration().local_damping = 0.0;
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    // Added in a scrambled order so that the renumbering moves them.
+    std::vector<int> cells(512);
+    for (int c = 0; c < 512; ++c)
+      cells[static_cast<std::size_t>(c)] = (c * 197) % 512;
+    for (int c : cells) {
+      const int i = c % 8, j = (c / 8) % 8, k = c / 64;
+      const auto p = sim.add_particle({(i + 0.5) * a, (j + 0.5) * a, (k + 0.5) * a}, R, 2650);
+      sim.particles().set_velocity(p, {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)});
+    }
+    const double m = sim.particles().mass[0];
+    sim.integration().time_step = 0.2 * std::sqrt(m / 1.4e7);
+    sim.setup();
+  };
+  Simulation a, b;
+  make(a);
+  make(b);
+  a.step(100);
+  b.step(100);
+  b.reorder_spatially();
+  a.step(100);
+  b.step(100);
+  std::vector<std::size_t> where(b.particles().size());
+  for (std::size_t k = 0; k < b.particles().size(); ++k)
+    where[b.particles().id[k]] = k;
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    const std::size_t k = where[a.particles().id[i]];
+    worst = std::max(worst, norm(a.domain().minimum_image(a.particles().position(i) -
+                                                          b.particles().position(k))));
+  }
+  EXPECT_LT(worst, 1e-12 * 0.5e-3);
+  std::size_t moved = 0;
+  for (std::size_t id = 0; id < where.size(); ++id) moved += where[id] != id ? 1 : 0;
+  EXPECT_GT(moved, where.size() / 2);  // the renumbering did move particles
+}
+
+}  // namespace
+}  // namespace sandbridge::dem
