@@ -346,6 +346,14 @@ void DarcyFlow::advance(double dt) {
   solve(1.0 / dt);
 }
 
+std::vector<double> DarcyFlow::outer_node_outflow() const {
+  std::vector<double> out(grid_.n_theta() * (grid_.n_z() + 1));
+  for (std::size_t k = 0; k <= grid_.n_z(); ++k)
+    for (std::size_t j = 0; j < grid_.n_theta(); ++j)
+      out[k * grid_.n_theta() + j] = node_out_[grid_.node(grid_.n_r(), j, k)];
+  return out;
+}
+
 double DarcyFlow::porosity_source() const {
   double s = 0.0;
   for (std::size_t b = 0; b < grid_.n_blocks(); ++b)

@@ -86,6 +86,9 @@ class DarcyFlow {
   const BoundaryFluxes& boundary_fluxes() const { return fluxes_; }
   /// Outflow through each prescribed node (m^3/s) of the last solve, indexed like pressure().
   const std::vector<double>& node_outflow() const { return node_out_; }
+  /// Outflow through each outer node (m^3/s), indexed k n_theta + j like set_outer_pressure():
+  /// the flux the bridge hands to the FEM at the interface.
+  std::vector<double> outer_node_outflow() const;
   /// Fluid volume change of the last step: sum of phi C_f V (P^{n+1} - P^n) / dt (m^3/s).
   double storage_rate() const { return storage_rate_; }
   /// Integral of d(phi)/dt over the grid (m^3/s).

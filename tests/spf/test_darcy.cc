@@ -163,6 +163,11 @@ TEST(DarcyTransient, FieldOnTheOuterBoundary) {
   for (std::size_t k = 0; k <= 2; ++k)
     for (std::size_t j = 0; j < 8; ++j)
       EXPECT_EQ(flow.pressure()[flow.grid().node(4, j, k)], field[k * 8 + j]);
+  const std::vector<double> out = flow.outer_node_outflow();
+  double sum = 0.0;
+  for (double q : out)
+    sum += q;
+  EXPECT_NEAR(sum, flow.boundary_fluxes().outer, 1e-12 * std::abs(sum));
   EXPECT_THROW(flow.set_outer_pressure(std::vector<double>(5, 0.0)), std::invalid_argument);
 }
 

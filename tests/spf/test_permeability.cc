@@ -224,7 +224,7 @@ TEST(PermeabilityUpdate, TooFewParticlesNamesTheCount) {
   g.n_z = 6;
   const CylindricalGrid grid{g};
   dem::ParticleSystem ps = lattice(1.05e-3);
-  PermeabilityUpdate up(PermeabilityParameters{}, grid);
+  PermeabilityUpdate up(unclipped(), grid);
   try {
     up.initialise(ps, 1e-12);
     FAIL() << "expected an InputError";
