@@ -294,7 +294,13 @@ void Simulation::find_contacts() {
                            ? max_displacement2_ > 0.25 * neighbors_.skin() * neighbors_.skin()
                            : neighbors_.needs_rebuild(particles_);
   if (rebuild) {
-    neighbors_.build(particles_, domain_);
+    const long every = neighbors_.reorder_interval();
+    if (every > 0 && ++builds_since_reorder_ >= every) {
+      builds_since_reorder_ = 0;
+      reorder_spatially();  // rebuilds the list
+    } else {
+      neighbors_.build(particles_, domain_);
+    }
     ensure_buffers();
     max_displacement2_ = 0.0;
     // An automatic time step follows the stiffness as contacts form and break.

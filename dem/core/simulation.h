@@ -164,6 +164,7 @@ class Simulation {
   // Largest squared displacement since the last neighbour build, tracked by the integrator;
   // negative when unknown (positions changed outside integrate()).
   double max_displacement2_ = -1.0;
+  long builds_since_reorder_ = 0;
   EnergyBudget energy_;
   double zeta_ = 0.0;  // damping ratio from the restitution
   // Extra force/torque buffers for threads 1..T-1, six arrays of N each.

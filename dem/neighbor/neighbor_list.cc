@@ -14,6 +14,9 @@ void NeighborList::declare_parameters(ParameterSchema& s) {
   s.declare_real("skin fraction", 0.1, 0.0, 10.0, "1",
                  "Verlet skin as a fraction of the largest particle diameter; the list is "
                  "rebuilt when a particle has moved half of it.");
+  s.declare_integer("reorder interval", 0, 0, 1000000000,
+                    "List builds between spatial renumberings of the particles for memory "
+                    "locality; 0 never renumbers (indices then stay those of creation).");
   s.leave_subsection();
 }
 
@@ -21,6 +24,7 @@ void NeighborList::parse_parameters(const ParameterValues& v_in) {
   ParameterValues v = v_in;
   v.enter_subsection("Neighbour search");
   set_skin_fraction(v.get_real("skin fraction"));
+  set_reorder_interval(v.get_integer("reorder interval"));
 }
 
 void NeighborList::set_skin_fraction(double f) {

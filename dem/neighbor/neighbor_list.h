@@ -30,6 +30,10 @@ class NeighborList {
   static void declare_parameters(ParameterSchema& schema);
   void parse_parameters(const ParameterValues& values);
 
+  /// Number of list builds between spatial renumberings of the particles (0: never).
+  long reorder_interval() const { return reorder_interval_; }
+  void set_reorder_interval(long n) { reorder_interval_ = n < 0 ? 0 : n; }
+
   /// Skin as a fraction of the largest particle diameter (1).
   void set_skin_fraction(double f);
   double skin() const { return skin_; }
@@ -76,6 +80,7 @@ class NeighborList {
 
  private:
   double skin_fraction_ = 0.1;
+  long reorder_interval_ = 0;
   double skin_ = 0.0;
   std::uint32_t block_size_ = 2048;
   std::uint32_t block_used_ = 0;  // block size of the current list

@@ -44,7 +44,8 @@ struct IterationReport {
 
 class SpfCycle {
  public:
-  /// The simulation must be set up; the cycle registers its seepage coupling with it.
+  /// The simulation must be set up; the cycle registers its seepage coupling with it, so the
+  /// cycle must outlive the simulation's stepping (the simulation keeps a pointer).
   SpfCycle(dem::Simulation& sim, DarcyFlow& flow, const PermeabilityParameters& permeability,
            const CycleParameters& cycle);
 
