@@ -17,16 +17,23 @@
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/solver_gmres.h>
 #include <deal.II/lac/sparse_direct.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/trilinos_precondition.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <mpi.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
@@ -78,6 +85,95 @@ std::array<double, 3> to_array(const Point<dim>& p) {
   }
   return a;
 }
+
+/// Trilinos needs MPI. A program that did not initialise it (a test, a serial tool) gets it
+/// initialised here and finalised at exit.
+void ensure_mpi_initialized() {
+  int initialized = 0;
+  MPI_Initialized(&initialized);
+  if (!initialized) {
+    MPI_Init(nullptr, nullptr);
+    std::atexit([] {
+      int finalized = 0;
+      MPI_Finalized(&finalized);
+      if (!finalized) {
+        MPI_Finalize();
+      }
+    });
+  }
+}
+
+/// Copies rows and columns [begin, end) of m into a new matrix.
+void extract_block(const SparseMatrix<double>& m, types::global_dof_index begin,
+                   types::global_dof_index end, SparsityPattern& sp, SparseMatrix<double>& out) {
+  const auto n = end - begin;
+  DynamicSparsityPattern dsp(n, n);
+  for (auto i = begin; i < end; ++i) {
+    for (auto it = m.begin(i); it != m.end(i); ++it) {
+      if (it->column() >= begin && it->column() < end) {
+        dsp.add(i - begin, it->column() - begin);
+      }
+    }
+  }
+  sp.copy_from(dsp);
+  out.reinit(sp);
+  for (auto i = begin; i < end; ++i) {
+    for (auto it = m.begin(i); it != m.end(i); ++it) {
+      if (it->column() >= begin && it->column() < end) {
+        out.set(i - begin, it->column() - begin, it->value());
+      }
+    }
+  }
+}
+
+/// D A D for the Krylov solver: the scaled system has O(1) rows in both equations.
+class ScaledOperator {
+ public:
+  ScaledOperator(const SparseMatrix<double>& a, const Vector<double>& d) : a_(a), d_(d) {}
+  void vmult(Vector<double>& dst, const Vector<double>& src) const {
+    Vector<double> tmp(src);
+    tmp.scale(d_);
+    a_.vmult(dst, tmp);
+    dst.scale(d_);
+  }
+
+ private:
+  const SparseMatrix<double>& a_;
+  const Vector<double>& d_;
+};
+
+/// (D P D)^(-1) with P = diag(A_uu, S): one AMG cycle on each diagonal block.
+class BlockPreconditioner {
+ public:
+  BlockPreconditioner(const TrilinosWrappers::PreconditionAMG& amg_u,
+                      const TrilinosWrappers::PreconditionAMG& amg_p, std::size_t n_u,
+                      const Vector<double>& d)
+      : amg_u_(amg_u), amg_p_(amg_p), n_u_(n_u), d_(d) {}
+  void vmult(Vector<double>& dst, const Vector<double>& src) const {
+    const std::size_t n = src.size(), n_p = n - n_u_;
+    Vector<double> su(n_u_), sp(n_p), yu(n_u_), yp(n_p);
+    for (std::size_t i = 0; i < n_u_; ++i) {
+      su[i] = src[i] / d_[i];
+    }
+    for (std::size_t i = 0; i < n_p; ++i) {
+      sp[i] = src[n_u_ + i] / d_[n_u_ + i];
+    }
+    amg_u_.vmult(yu, su);
+    amg_p_.vmult(yp, sp);
+    for (std::size_t i = 0; i < n_u_; ++i) {
+      dst[i] = yu[i] / d_[i];
+    }
+    for (std::size_t i = 0; i < n_p; ++i) {
+      dst[n_u_ + i] = yp[i] / d_[n_u_ + i];
+    }
+  }
+
+ private:
+  const TrilinosWrappers::PreconditionAMG& amg_u_;
+  const TrilinosWrappers::PreconditionAMG& amg_p_;
+  std::size_t n_u_;
+  const Vector<double>& d_;
+};
 
 /// Radial node positions from r_in to r_out.
 std::vector<double> radial_nodes(const MeshParameters& m) {
@@ -366,6 +462,12 @@ struct BiotSolver<dim>::Impl {
   SparseMatrix<double> matrix;
   Vector<double> rhs, solution, old_solution;
   SparseDirectUMFPACK direct;
+  SparseMatrix<double> precond_matrix;  ///< iterative: block diagonal [A 0; 0 S]
+  std::unique_ptr<TrilinosWrappers::PreconditionAMG> amg_u, amg_p;
+  SparsityPattern sparsity_u, sparsity_p;
+  SparseMatrix<double> block_u, block_p;  ///< diagonal blocks of precond_matrix
+  Vector<double> scaling;                 ///< D = diag(P)^(-1/2), balances the two equations
+  SolveStatistics stats;
   bool factorized = false;
   std::array<double, 3> matrix_key{{-1.0, -1.0, -1.0}};
   /// Rigid platens: master dof and the normal force on it.
@@ -494,16 +596,25 @@ void BiotSolver<dim>::Impl::setup_constraints() {
   DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
   sparsity.copy_from(dsp);
   matrix.reinit(sparsity);
+  if (prm.solver.linear_solver == LinearSolver::iterative) {
+    precond_matrix.reinit(sparsity);
+  }
   factorized = false;
 }
 
 template <int dim>
 void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double c_flow) {
+  const auto t0 = std::chrono::steady_clock::now();
   const std::array<double, 3> key{{c_storage, c_coupling, c_flow}};
   const bool assemble_matrix = !factorized || key != matrix_key;
+  const bool iterative = prm.solver.linear_solver == LinearSolver::iterative;
   if (assemble_matrix) {
     matrix = 0.0;
+    if (iterative) {
+      precond_matrix = 0.0;
+    }
   }
+  FullMatrix<double> cell_precond(fe->n_dofs_per_cell(), fe->n_dofs_per_cell());
   rhs = 0.0;
   const QGauss<dim> quadrature(degree_u + 1);
   const QGauss<dim - 1> face_quadrature(degree_u + 1);
@@ -542,6 +653,7 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
   for (const auto& cell : dof_handler.active_cell_iterators()) {
     fe_values.reinit(cell);
     cell_matrix = 0.0;
+    cell_precond = 0.0;
     cell_rhs = 0.0;
     fe_values[u_ex].get_function_divergences(old_solution, old_div);
     fe_values[p_ex].get_function_values(old_solution, old_p);
@@ -596,6 +708,17 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
                                 alpha * div[i] * phi_p[j] - coupling * phi_p[i] * div[j] -
                                 storage * phi_p[i] * phi_p[j] - flow * (grad_p[i] * grad_p[j])) *
                                jxw;
+        }
+        if (iterative && assemble_matrix) {
+          // Fixed-stress Schur complement: storage plus alpha^2/(lambda + 2G/dim).
+          const double fixed_stress =
+              storage + coupling * alpha / (lambda + two_g / static_cast<double>(dim));
+          for (unsigned int j = 0; j < dofs_per_cell; ++j) {
+            cell_precond(i, j) +=
+                (two_g * (eps[i] * eps[j]) + lambda * div[i] * div[j] +
+                 fixed_stress * phi_p[i] * phi_p[j] + flow * (grad_p[i] * grad_p[j])) *
+                jxw;
+          }
         }
         cell_rhs(i) += (-(sigma0 * eps[i]) + (tau_q * eps[i]) - alpha * p0 * div[i] -
                         coupling * old_div[q] * phi_p[i] - storage * old_p[q] * phi_p[i]) *
@@ -652,6 +775,9 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
     cell->get_dof_indices(dof_indices);
     if (assemble_matrix) {
       constraints.distribute_local_to_global(cell_matrix, cell_rhs, dof_indices, matrix, rhs);
+      if (iterative) {
+        constraints.distribute_local_to_global(cell_precond, dof_indices, precond_matrix);
+      }
     } else {
       constraints.distribute_local_to_global(cell_rhs, dof_indices, rhs, cell_matrix);
     }
@@ -663,20 +789,75 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
     matrix_key = key;
     factorized = false;
   }
+  stats.assemble_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 template <int dim>
 void BiotSolver<dim>::Impl::solve_linear() {
-  if (!factorized) {
-    direct.initialize(matrix);
-    factorized = true;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (prm.solver.linear_solver == LinearSolver::direct) {
+    if (!factorized) {
+      direct.initialize(matrix);
+      factorized = true;
+    }
+    direct.vmult(solution, rhs);
+  } else {
+    if (!factorized) {
+      ensure_mpi_initialized();
+      const auto n = dof_handler.n_dofs();
+      scaling.reinit(n);
+      for (types::global_dof_index i = 0; i < n; ++i) {
+        scaling[i] = 1.0 / std::sqrt(std::abs(precond_matrix.diag_element(i)));
+      }
+      extract_block(precond_matrix, 0, n_u, sparsity_u, block_u);
+      extract_block(precond_matrix, n_u, n, sparsity_p, block_p);
+      std::vector<std::vector<bool>> modes;
+      const FEValuesExtractors::Vector u_ex(0);
+      DoFTools::extract_constant_modes(dof_handler, fe->component_mask(u_ex), modes);
+      for (auto& m : modes) {
+        m.resize(n_u);
+      }
+      TrilinosWrappers::PreconditionAMG::AdditionalData data_u;
+      data_u.elliptic = true;
+      data_u.higher_order_elements = degree_u > 1;
+      data_u.smoother_sweeps = 2;
+      data_u.aggregation_threshold = 0.02;
+      data_u.constant_modes = modes;
+      amg_u = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+      amg_u->initialize(block_u, data_u);
+      TrilinosWrappers::PreconditionAMG::AdditionalData data_p;
+      data_p.elliptic = true;
+      data_p.smoother_sweeps = 2;
+      data_p.aggregation_threshold = 0.02;
+      amg_p = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+      amg_p->initialize(block_p, data_p);
+      factorized = true;
+    }
+    // Solve (D A D) y = D b, x = D y: the residual of both equations counts equally.
+    Vector<double> b_scaled(rhs), y(solution);
+    b_scaled.scale(scaling);
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      y[i] /= scaling[i];
+    }
+    const ScaledOperator op(matrix, scaling);
+    const BlockPreconditioner prec(*amg_u, *amg_p, n_u, scaling);
+    SolverControl control(10000, prm.solver.linear_tolerance * b_scaled.l2_norm());
+    SolverGMRES<Vector<double>> gmres(control,
+                                      SolverGMRES<Vector<double>>::AdditionalData(200, true));
+    gmres.solve(op, y, b_scaled, prec);
+    y.scale(scaling);
+    solution = y;
+    stats.linear_iterations += control.last_step();
   }
-  direct.vmult(solution, rhs);
   constraints.distribute(solution);
+  stats.solve_seconds +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 template <int dim>
 void BiotSolver<dim>::Impl::step(double c_storage, double c_coupling, double c_flow) {
+  stats = SolveStatistics();
   old_solution = solution;
   if (!prm.material.plasticity) {
     assemble(c_storage, c_coupling, c_flow);
@@ -1094,6 +1275,13 @@ void BiotSolver<dim>::plastic_points(std::vector<std::array<double, 3>>& points,
 template <int dim>
 unsigned int BiotSolver<dim>::last_nonlinear_iterations() const {
   return impl_->last_iterations;
+}
+
+template <int dim>
+SolveStatistics BiotSolver<dim>::last_statistics() const {
+  SolveStatistics s = impl_->stats;
+  s.nonlinear_iterations = impl_->last_iterations;
+  return s;
 }
 
 template <int dim>

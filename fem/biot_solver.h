@@ -50,6 +50,14 @@ struct BiotState {
   double time = 0.0;
 };
 
+/// Cost of the last solve (summed over nonlinear iterations).
+struct SolveStatistics {
+  double assemble_seconds = 0.0;
+  double solve_seconds = 0.0;             ///< factorisation or preconditioner set-up included
+  unsigned int linear_iterations = 0;     ///< Krylov iterations (0 for the direct solver)
+  unsigned int nonlinear_iterations = 0;  ///< 1 when elastic
+};
+
 template <int dim>
 class BiotSolver {
  public:
@@ -95,6 +103,7 @@ class BiotSolver {
                       std::vector<double>& plastic_strain) const;
   /// Iterations of the last solve (1 when elastic).
   unsigned int last_nonlinear_iterations() const;
+  SolveStatistics last_statistics() const;
 
   /// VTU of displacement, pressure, total and effective stress (compression positive).
   std::string vtu() const;

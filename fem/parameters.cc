@@ -347,6 +347,11 @@ void SolverParameters::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Undrained initial step", "true", Bool(),
                     "In transient mode, start with the instantaneous undrained response to the "
                     "loading. Units: 1.");
+  prm.declare_entry("Linear solver", "direct", Selection("direct|iterative"),
+                    "Sparse direct LU, or GMRES with an algebraic multigrid block preconditioner "
+                    "(displacement block and fixed-stress pressure Schur complement).");
+  prm.declare_entry("Linear tolerance", "1e-10", Double(0.),
+                    "Iterative solver: relative residual at which GMRES stops. Units: 1.");
   prm.declare_entry("Nonlinear tolerance", "1e-8", Double(0.),
                     "Plasticity: iterations stop when the relative change of the solution falls "
                     "below this. Units: 1.");
@@ -363,6 +368,9 @@ void SolverParameters::parse_parameters(const dealii::ParameterHandler& prm) {
   time_step = p.get_double("Time step");
   n_time_steps = static_cast<unsigned int>(p.get_integer("Number of time steps"));
   undrained_initial_step = p.get_bool("Undrained initial step");
+  linear_solver =
+      p.get("Linear solver") == "iterative" ? LinearSolver::iterative : LinearSolver::direct;
+  linear_tolerance = p.get_double("Linear tolerance");
   nonlinear_tolerance = p.get_double("Nonlinear tolerance");
   max_nonlinear_iterations =
       static_cast<unsigned int>(p.get_integer("Maximum nonlinear iterations"));
@@ -373,6 +381,8 @@ void SolverParameters::parse_parameters(const dealii::ParameterHandler& prm) {
 void SolverParameters::check() const {
   require(time_step > 0.0, "FEM solver/Time step", to_string(time_step),
           "the time step must be positive");
+  require(linear_tolerance > 0.0, "FEM solver/Linear tolerance", to_string(linear_tolerance),
+          "the tolerance must be positive");
   require(nonlinear_tolerance > 0.0, "FEM solver/Nonlinear tolerance",
           to_string(nonlinear_tolerance), "the tolerance must be positive");
 }

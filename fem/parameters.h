@@ -92,6 +92,7 @@ struct MaterialParameters {
 
 enum class Element { taylor_hood, equal_order };
 enum class Mode { steady, transient };
+enum class LinearSolver { direct, iterative };
 
 struct SolverParameters {
   Element element = Element::taylor_hood;
@@ -99,7 +100,12 @@ struct SolverParameters {
   double time_step = 1.0;  ///< s
   unsigned int n_time_steps = 1;
   bool undrained_initial_step = true;  ///< transient: start with the instantaneous response
-  double nonlinear_tolerance = 1e-8;   ///< relative change of the iterate, plasticity only
+  /// direct: sparse LU (UMFPACK). iterative: GMRES preconditioned by one algebraic multigrid
+  /// cycle (Trilinos ML) on the block-diagonal [A 0; 0 S], with A the elastic block and S the
+  /// fixed-stress approximation (1/M + alpha^2/K_s) M_p + dt (k/mu) L_p of the Schur complement.
+  LinearSolver linear_solver = LinearSolver::direct;
+  double linear_tolerance = 1e-10;    ///< relative residual, iterative solver
+  double nonlinear_tolerance = 1e-8;  ///< relative change of the iterate, plasticity only
   unsigned int max_nonlinear_iterations = 2000;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
