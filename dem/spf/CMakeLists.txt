@@ -8,5 +8,5 @@ add_library(sandbridge_spf
 )
 target_include_directories(sandbridge_spf PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_spf
-  PUBLIC sandbridge_dem
+  PUBLIC sandbridge_dem Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE sandbridge_warnings)
