@@ -472,6 +472,7 @@ struct BiotSolver<dim>::Impl {
   std::array<double, 3> matrix_key{{-1.0, -1.0, -1.0}};
   /// Rigid platens: master dof and the normal force on it.
   std::vector<std::pair<types::global_dof_index, double>> platen_forces;
+  Vector<double> point_force_rhs;  ///< empty when no point forces are set
   double time = 0.0;
   double last_dt = 0.0;  ///< 0 after a steady or undrained solve
   /// Plasticity: tau = C : eps_p at every quadrature point (cell-major), committed and current.
@@ -785,6 +786,11 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
   for (const auto& [dof, force] : platen_forces) {
     rhs[dof] += force;
   }
+  if (point_force_rhs.size() == rhs.size()) {
+    Vector<double> f(point_force_rhs);
+    constraints.condense(f);
+    rhs += f;
+  }
   if (assemble_matrix) {
     matrix_key = key;
     factorized = false;
@@ -927,6 +933,34 @@ void BiotSolver<dim>::set_boundary_conditions(const BoundaryConditions& conditio
   conditions.check(impl_->prm.mesh, dim);
   impl_->prm.boundary = conditions;
   impl_->setup_constraints();
+}
+
+template <int dim>
+void BiotSolver<dim>::set_point_forces(const std::vector<std::array<double, 3>>& points,
+                                       const std::vector<std::array<double, 3>>& forces) {
+  if (points.size() != forces.size()) {
+    throw std::invalid_argument("BiotSolver::set_point_forces: points and forces differ in size");
+  }
+  auto& im = *impl_;
+  im.point_force_rhs.reinit(im.dof_handler.n_dofs());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    Point<dim> x, f;
+    for (int d = 0; d < dim; ++d) {
+      x[d] = points[k][d];
+      f[d] = forces[k][d];
+    }
+    const double magnitude = f.norm();
+    if (magnitude == 0.0) {
+      continue;
+    }
+    Vector<double> one(im.dof_handler.n_dofs());
+    try {
+      VectorTools::create_point_source_vector(*im.mapping, im.dof_handler, x, f / magnitude, one);
+    } catch (...) {
+      throw std::out_of_range("BiotSolver::set_point_forces: point outside the mesh");
+    }
+    im.point_force_rhs.add(magnitude, one);
+  }
 }
 
 template <int dim>

@@ -72,6 +72,12 @@ class BiotSolver {
   void set_boundary_conditions(const BoundaryConditions& conditions);
   const BiotParameters& parameters() const;
 
+  /// Point forces (N/m in 2D, N in 3D) added to the momentum balance of every later solve, e.g.
+  /// the band reaction forces of a hybrid run; replaces any earlier set. Points must lie in the
+  /// mesh (std::out_of_range otherwise).
+  void set_point_forces(const std::vector<std::array<double, 3>>& points,
+                        const std::vector<std::array<double, 3>>& forces);
+
   /// Drained steady state: Darcy flow without storage, equilibrium with the steady pressure.
   void solve_steady();
   /// Instantaneous (undrained) response to the current loading, starting from the last state.

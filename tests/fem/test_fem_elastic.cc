@@ -192,3 +192,39 @@ TEST(FemElastic3D, LameQuarterCylinderPlaneStrain) {
 
 }  // namespace
 }  // namespace sandbridge::fem
+
+namespace sandbridge::fem {
+namespace {
+
+TEST(FemInterface, PointForcesAreCarriedToTheSupport) {
+  // A block on a fixed base with two point forces on its top (the way a hybrid run hands band
+  // reaction forces to the FEM): the reaction on the base, integrated from the stress of the
+  // solution on the base (first order at the clamped corners), balances them within 3 %, and
+  // save/restore returns the same state.
+  BiotParameters p;
+  p.mesh.geometry = Geometry::column;
+  p.mesh.width = 1.0;
+  p.mesh.height = 1.0;
+  p.mesh.n_width_cells = 8;
+  p.mesh.n_height_cells = 8;
+  p.boundary.mechanical = {testing::mech(BoundaryId::bottom, MechanicalType::fixed)};
+  p.boundary.hydraulic = {testing::hyd(BoundaryId::top, HydraulicType::pressure, 0.0)};
+  BiotSolver<2> solver(p);
+  solver.set_point_forces({{0.3, 0.9, 0.0}, {0.6, 0.8, 0.0}}, {{2e5, -1e6, 0.0}, {0.0, -5e5, 0.0}});
+  solver.solve_steady();
+  const auto reaction = solver.boundary_force(BoundaryId::bottom);
+  std::printf("point forces: base reaction (%.4e, %.4e) N/m for applied (2e5, -1.5e6)\n",
+              reaction[0], reaction[1]);
+  EXPECT_NEAR(reaction[0] / -2e5, 1.0, 0.03);
+  EXPECT_NEAR(reaction[1] / 1.5e6, 1.0, 0.03);
+  const auto state = solver.save_state();
+  const auto before = solver.evaluate({{0.5, 0.5, 0.0}})[0].displacement;
+  solver.set_point_forces({}, {});
+  solver.solve_steady();
+  EXPECT_NEAR(solver.evaluate({{0.5, 0.5, 0.0}})[0].displacement[1], 0.0, 1e-15);
+  solver.restore_state(state);
+  EXPECT_DOUBLE_EQ(solver.evaluate({{0.5, 0.5, 0.0}})[0].displacement[1], before[1]);
+}
+
+}  // namespace
+}  // namespace sandbridge::fem
