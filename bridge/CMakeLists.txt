@@ -17,10 +17,11 @@ add_library(sandbridge_bridge
   verify/analytic_cases.cc
   verify/dem_cases.cc
   verify/fem_cases.cc
+  verify/spf_cases.cc
 )
 target_include_directories(sandbridge_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_bridge
-  PUBLIC sandbridge_dem sandbridge_fem sandbridge_dealii nlohmann_json::nlohmann_json
+  PUBLIC sandbridge_dem sandbridge_spf sandbridge_sdp sandbridge_dem_io sandbridge_fem sandbridge_dealii nlohmann_json::nlohmann_json
   PRIVATE sandbridge_warnings)
 find_program(SANDBRIDGE_DEBIAN_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT SANDBRIDGE_DEBIAN_PYTHON)

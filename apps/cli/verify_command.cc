@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 
@@ -57,22 +58,40 @@ int verify_command(const Arguments& args) {
     return 2;
   }
 
-  int n_pass = 0, n_fail = 0;
-  std::printf("%-22s %-44s %14s %14s %10s %10s %5s\n", "case", "quantity", "computed", "exact",
-              "error", "tolerance", "pass");
-  for (const auto* c : to_run) {
+  // Run everything first so the table can be laid out to its widest entries.
+  struct Outcome {
+    const bridge::VerificationCase* c;
     std::vector<bridge::VerificationRow> rows;
+    std::string failure;
+  };
+  std::vector<Outcome> outcomes;
+  int name_width = 4, quantity_width = 8;
+  for (const auto* c : to_run) {
+    Outcome o{c, {}, ""};
     try {
-      rows = c->run();
+      o.rows = c->run();
     } catch (const std::exception& e) {
-      std::printf("%-22s failed to run: %s\n", c->name.c_str(), e.what());
+      o.failure = e.what();
+    }
+    name_width = std::max(name_width, static_cast<int>(c->name.size()));
+    for (const auto& r : o.rows)
+      quantity_width = std::max(quantity_width, static_cast<int>(r.quantity.size()));
+    outcomes.push_back(std::move(o));
+  }
+  int n_pass = 0, n_fail = 0;
+  std::printf("%-*s  %-*s %14s %14s %10s %10s %5s\n", name_width, "case", quantity_width,
+              "quantity", "computed", "exact", "error", "tolerance", "pass");
+  for (const auto& o : outcomes) {
+    if (!o.failure.empty()) {
+      std::printf("%-*s  failed to run: %s\n", name_width, o.c->name.c_str(), o.failure.c_str());
       ++n_fail;
       continue;
     }
-    for (const auto& r : rows) {
-      std::printf("%-22s %-44s %14.6g %14.6g %9.2e%s %9.2e%s %5s\n", c->name.c_str(),
-                  r.quantity.c_str(), r.computed, r.exact, r.error, r.relative ? "r" : "a",
-                  r.tolerance, r.relative ? "r" : "a", r.pass() ? "yes" : "NO");
+    for (const auto& r : o.rows) {
+      std::printf("%-*s  %-*s %14.6g %14.6g %9.2e%s %9.2e%s %5s\n", name_width, o.c->name.c_str(),
+                  quantity_width, r.quantity.c_str(), r.computed, r.exact, r.error,
+                  r.relative ? "r" : "a", r.tolerance, r.relative ? "r" : "a",
+                  r.pass() ? "yes" : "NO");
       (r.pass() ? n_pass : n_fail)++;
     }
   }

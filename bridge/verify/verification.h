@@ -38,5 +38,6 @@ std::vector<VerificationCase> all_verification_cases();
 std::vector<VerificationCase> analytic_verification_cases();
 std::vector<VerificationCase> dem_verification_cases();
 std::vector<VerificationCase> fem_verification_cases();
+std::vector<VerificationCase> spf_verification_cases();
 
 }  // namespace sandbridge::bridge
