@@ -55,10 +55,11 @@ void Progress::update(long done) {
 void Progress::finish() {
   const double elapsed =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  if (terminal_)
-    std::printf("\r%*s\r", 70, "");
-  log_(label_ + ": done, " + format(done_, total_, elapsed, unit_) + ", " +
-       std::to_string(elapsed) + " s");
+  if (terminal_) std::printf("\r%*s\r", 70, "");
+  char line[160];
+  std::snprintf(line, sizeof line, "%s: %ld %s in %.3g s (%.3g %s/s)", label_.c_str(), done_,
+                unit_.c_str(), elapsed, elapsed > 0 ? done_ / elapsed : 0.0, unit_.c_str());
+  log_(line);
 }
 
 }  // namespace sandbridge::bridge

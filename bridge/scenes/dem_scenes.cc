@@ -12,6 +12,7 @@
 #include "bridge/run/run_context.h"
 #include "bridge/scenes/scene.h"
 #include "dem/core/simulation.h"
+#include "dem/io/particle_snapshot.h"
 #include "dem/measure/measurement.h"
 #include "dem/packing/box_sample.h"
 
@@ -80,7 +81,16 @@ void run_consolidation(const dealii::ParameterHandler& prm, RunContext& context)
                      "sigma_z [Pa]",
                      "unbalanced force ratio [1]",
                      "contacts per particle [1]"};
+  // Snapshots for ParaView: the sample as placed, every 20,000 steps, and as consolidated.
+  dem::SnapshotSeries snapshots(context.output_dir() / "particles", "particles");
+  const auto snapshot = [&] {
+    auto scope = context.timer().scope("snapshots");
+    snapshots.write_particles(sim.particles(), sim.time());
+  };
+  snapshot();
   const long chunk = 2000;
+  const long chunks_per_snapshot = 10;
+  long n_chunks = 0;
   dem::ConsolidationResult r;
   auto progress = context.progress("consolidation", "steps", scene.box.max_steps);
   const auto t1 = std::chrono::steady_clock::now();
@@ -100,8 +110,13 @@ void run_consolidation(const dealii::ParameterHandler& prm, RunContext& context)
              static_cast<double>(sim.particles().size())});
     if (r.converged)
       break;
+    if (++n_chunks % chunks_per_snapshot == 0)
+      snapshot();
   }
   progress.finish();
+  snapshot();
+  context.log("particles for ParaView: " + snapshots.xdmf_path().string() + " (" +
+              std::to_string(snapshots.n_snapshots()) + " snapshots)");
   context.timer().add("cycling",
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
   context.write_csv("consolidation_history.csv", history);
