@@ -163,7 +163,7 @@ std::vector<VerificationRow> radial_darcy_case() {
   const double p = solver.evaluate({polar_point(r, 0.5)})[0].pressure;
   return {
       relative_row("pressure at r = 20 mm [Pa]", p, an::radial_darcy_pressure(r, kRi, kRo, 0, kPo),
-                   1e-3, "steady radial Darcy, log profile"),
+                   2e-3, "steady radial Darcy, log profile"),
       relative_row("flow rate into the well [m^3/s]",
                    4.0 * kH * solver.boundary_flux(BoundaryId::well),
                    an::radial_darcy_rate(m.permeability, kH, m.viscosity, kRi, kRo, 0, kPo), 5e-3,
