@@ -1,6 +1,7 @@
 # The sandbridge command line: thin mains over bridge/, dem/ and fem/.
 add_library(sandbridge_cli
   bench/bench_dem.cc
+  bench/bench_fem.cc
   cli/bench_command.cc
   cli/case_reader.cc
   cli/params_command.cc

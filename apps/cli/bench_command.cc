@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "apps/bench/bench_dem.h"
+#include "apps/bench/bench_fem.h"
 #include "apps/cli/commands.h"
 
 namespace sandbridge::apps {
@@ -18,6 +19,8 @@ struct Benchmark {
 const Benchmark benchmarks[] = {
     {"dem", "particle-steps per second and bytes per particle on a dense periodic packing",
      run_bench_dem},
+    {"fem", "degrees of freedom, assembly and solve time, Krylov iterations per refinement level",
+     run_bench_fem},
 };
 
 void print_usage() {
