@@ -336,10 +336,13 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
   plot.series = {
       {"profile_sigma_H.csv", "r [m]", "sigma_r [Pa]", "FEM sigma_r", "-"},
       {"profile_sigma_H.csv", "r [m]", "sigma_theta [Pa]", "FEM sigma_theta", "-"},
-      {"profile_sigma_H.csv", "r [m]", "elastic sigma_r [Pa]", "elastic closed form", "--"},
-      {"profile_sigma_H.csv", "r [m]", "elastic sigma_theta [Pa]", "elastic closed form", "--"},
-      {"profile_sigma_H.csv", "r [m]", "risnes sigma_r [Pa]", "Risnes (plastic)", ":"},
-      {"profile_sigma_H.csv", "r [m]", "risnes sigma_theta [Pa]", "Risnes (plastic)", ":"}};
+      {"profile_sigma_H.csv", "r [m]", "elastic sigma_r [Pa]", "elastic closed form sigma_r", "--"},
+      {"profile_sigma_H.csv", "r [m]", "elastic sigma_theta [Pa]",
+       "elastic closed form sigma_theta", "--"},
+      {"profile_sigma_H.csv", "r [m]", "risnes sigma_r [Pa]", "Risnes sigma_r (elastic-plastic)",
+       ":"},
+      {"profile_sigma_H.csv", "r [m]", "risnes sigma_theta [Pa]",
+       "Risnes sigma_theta (elastic-plastic)", ":"}};
   plot.vertical_lines = {yield_radius};
   context.plot("fem_wellbore_stresses", plot);
 }
