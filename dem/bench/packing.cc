@@ -16,12 +16,6 @@ namespace sandbridge::dem {
 
 namespace {
 
-std::string number(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
 // Random sequential addition of n spheres of radius r in a periodic cube of side box.
 std::vector<Vec3> random_sequential_addition(std::size_t n, double r, double box,
                                              std::mt19937_64& rng) {
@@ -72,7 +66,7 @@ std::vector<Vec3> random_sequential_addition(std::size_t n, double r, double box
 
 Packing make_periodic_packing(const PackingRequest& q) {
   if (!(q.solid_fraction > 0.0 && q.solid_fraction < 0.74))
-    throw InputError("packing solid fraction", number(q.solid_fraction),
+    throw InputError("packing solid fraction", dem::format_number(q.solid_fraction),
                      "0 < fraction < 0.74 (the densest sphere packing)");
   if (q.n_particles < 8)
     throw InputError("packing particles", std::to_string(q.n_particles), "at least 8");

@@ -4,14 +4,6 @@
 
 namespace sandbridge::dem {
 
-namespace {
-std::string number(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-}  // namespace
-
 const std::vector<ContactLawEntry>& contact_law_table() {
   static const std::vector<ContactLawEntry> table = {
       {"linear", ContactLaw::linear,
@@ -76,18 +68,19 @@ void ContactParameters::parse_parameters(const ParameterValues& v_in) {
 
 void ContactParameters::check() const {
   if (!(friction >= 0.0))
-    throw InputError("Contact/friction", number(friction), ">= 0");
+    throw InputError("Contact/friction", dem::format_number(friction), ">= 0");
   if (!(shear_normal_ratio >= 0.0))
-    throw InputError("Contact/shear to normal stiffness ratio", number(shear_normal_ratio), ">= 0");
+    throw InputError("Contact/shear to normal stiffness ratio",
+                     dem::format_number(shear_normal_ratio), ">= 0");
   if (!(restitution > 0.0 && restitution <= 1.0))
-    throw InputError("Contact/restitution", number(restitution), "0 < e <= 1");
+    throw InputError("Contact/restitution", dem::format_number(restitution), "0 < e <= 1");
   if (law == ContactLaw::linear && !(contact_modulus > 0.0))
-    throw InputError("Contact/contact modulus", number(contact_modulus), "> 0 Pa");
+    throw InputError("Contact/contact modulus", dem::format_number(contact_modulus), "> 0 Pa");
   if (law == ContactLaw::hertz_mindlin) {
     if (!(young_modulus > 0.0))
-      throw InputError("Contact/young modulus", number(young_modulus), "> 0 Pa");
+      throw InputError("Contact/young modulus", dem::format_number(young_modulus), "> 0 Pa");
     if (!(poisson_ratio > -1.0 && poisson_ratio < 0.5))
-      throw InputError("Contact/poisson ratio", number(poisson_ratio), "-1 < nu < 0.5");
+      throw InputError("Contact/poisson ratio", dem::format_number(poisson_ratio), "-1 < nu < 0.5");
   }
 }
 

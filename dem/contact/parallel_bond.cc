@@ -5,14 +5,6 @@
 
 namespace sandbridge::dem {
 
-namespace {
-std::string number(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-}  // namespace
-
 void BondParameters::declare_parameters(ParameterSchema& s) {
   s.enter_subsection("Parallel bond");
   s.declare_real("normal stiffness", 1.0e13, 0.0, 1.0e20, "Pa/m",
@@ -50,21 +42,26 @@ void BondParameters::parse_parameters(const ParameterValues& v_in) {
 
 void BondParameters::check() const {
   if (!(normal_stiffness > 0.0))
-    throw InputError("Parallel bond/normal stiffness", number(normal_stiffness), "> 0 Pa/m");
+    throw InputError("Parallel bond/normal stiffness", dem::format_number(normal_stiffness),
+                     "> 0 Pa/m");
   if (!(shear_stiffness >= 0.0))
-    throw InputError("Parallel bond/shear stiffness", number(shear_stiffness), ">= 0 Pa/m");
+    throw InputError("Parallel bond/shear stiffness", dem::format_number(shear_stiffness),
+                     ">= 0 Pa/m");
   if (!(normal_strength > 0.0))
-    throw InputError("Parallel bond/normal strength", number(normal_strength), "> 0 Pa");
+    throw InputError("Parallel bond/normal strength", dem::format_number(normal_strength),
+                     "> 0 Pa");
   if (!(shear_strength > 0.0))
-    throw InputError("Parallel bond/shear strength", number(shear_strength), "> 0 Pa");
+    throw InputError("Parallel bond/shear strength", dem::format_number(shear_strength), "> 0 Pa");
   if (!(radius_multiplier_min > 0.0))
-    throw InputError("Parallel bond/radius multiplier min", number(radius_multiplier_min),
+    throw InputError("Parallel bond/radius multiplier min",
+                     dem::format_number(radius_multiplier_min),
                      "> 0 (a bond of zero radius carries nothing)");
   if (!(radius_multiplier_max >= radius_multiplier_min))
-    throw InputError("Parallel bond/radius multiplier max", number(radius_multiplier_max),
-                     ">= radius multiplier min");
+    throw InputError("Parallel bond/radius multiplier max",
+                     dem::format_number(radius_multiplier_max), ">= radius multiplier min");
   if (!(degree_of_bonding >= 0.0 && degree_of_bonding <= 1.0))
-    throw InputError("Parallel bond/degree of bonding", number(degree_of_bonding), "in [0, 1]");
+    throw InputError("Parallel bond/degree of bonding", dem::format_number(degree_of_bonding),
+                     "in [0, 1]");
 }
 
 BondProperties BondParameters::properties(double ri, double rj, std::mt19937_64& rng) const {

@@ -6,6 +6,12 @@
 
 namespace sandbridge::dem {
 
+std::string format_number(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
 InputError::InputError(const std::string& parameter, const std::string& value,
                        const std::string& allowed)
     : std::invalid_argument("parameter '" + parameter + "' = '" + value +

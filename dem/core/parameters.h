@@ -13,6 +13,9 @@
 
 namespace sandbridge::dem {
 
+/// A number as input error messages show it (six significant digits).
+std::string format_number(double value);
+
 /// Bad user input: names the parameter, the value given and what is allowed.
 class InputError : public std::invalid_argument {
  public:

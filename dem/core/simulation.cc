@@ -13,12 +13,6 @@ namespace sandbridge::dem {
 
 namespace {
 
-std::string number(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
 /// Where one thread adds forces and torques: six arrays indexed by particle.
 struct ForceSink {
   double *fx, *fy, *fz, *tx, *ty, *tz;
@@ -67,11 +61,12 @@ void IntegrationParameters::parse_parameters(const ParameterValues& v_in) {
   safety_factor = v.get_real("safety factor");
   gravity = {v.get_real("gravity x"), v.get_real("gravity y"), v.get_real("gravity z")};
   if (!(local_damping >= 0.0 && local_damping < 1.0))
-    throw InputError("Integration/local damping", number(local_damping), "0 <= alpha < 1");
+    throw InputError("Integration/local damping", dem::format_number(local_damping),
+                     "0 <= alpha < 1");
   if (!(safety_factor > 0.0 && safety_factor <= 1.0))
-    throw InputError("Integration/safety factor", number(safety_factor), "0 < f <= 1");
+    throw InputError("Integration/safety factor", dem::format_number(safety_factor), "0 < f <= 1");
   if (!(time_step >= 0.0))
-    throw InputError("Integration/time step", number(time_step), ">= 0 s");
+    throw InputError("Integration/time step", dem::format_number(time_step), ">= 0 s");
 }
 
 Simulation::Simulation() {
@@ -95,9 +90,9 @@ void Simulation::parse_parameters(const ParameterValues& v) {
 std::size_t Simulation::add_particle(const Vec3& position, double radius, double density,
                                      std::uint8_t material) {
   if (!(radius > 0.0))
-    throw InputError("particle radius", number(radius), "> 0 m");
+    throw InputError("particle radius", dem::format_number(radius), "> 0 m");
   if (!(density > 0.0))
-    throw InputError("particle density", number(density), "> 0 kg/m^3");
+    throw InputError("particle density", dem::format_number(density), "> 0 kg/m^3");
   set_up_ = false;
   return particles_.add(position, radius, density,
                         particle_stiffness_from_modulus(radius, contact_.contact_modulus),
@@ -197,9 +192,9 @@ void Simulation::setup() {
   const double dt_crit = critical_time_step();
   if (integration_.time_step > 0.0) {
     if (integration_.time_step > dt_crit)
-      throw InputError(
-          "Integration/time step", number(integration_.time_step),
-          "at most the critical time step " + number(dt_crit) + " s (sqrt(m/k), thesis Eq. 3.21)");
+      throw InputError("Integration/time step", dem::format_number(integration_.time_step),
+                       "at most the critical time step " + dem::format_number(dt_crit) +
+                           " s (sqrt(m/k), thesis Eq. 3.21)");
     dt_ = integration_.time_step;
   } else {
     dt_ = integration_.safety_factor * dt_crit;
@@ -854,8 +849,9 @@ std::size_t Simulation::bond_contacts(const BondParameters& bp, std::uint64_t se
   const double dt_crit = critical_time_step();
   if (dt_ > dt_crit) {
     if (integration_.time_step > 0.0)
-      throw InputError("Integration/time step", number(integration_.time_step),
-                       "at most the critical time step with bonds " + number(dt_crit) + " s");
+      throw InputError(
+          "Integration/time step", dem::format_number(integration_.time_step),
+          "at most the critical time step with bonds " + dem::format_number(dt_crit) + " s");
     dt_ = integration_.safety_factor * dt_crit;
   }
   return created;

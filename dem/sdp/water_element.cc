@@ -8,14 +8,9 @@
 namespace sandbridge::dem::sdp {
 
 namespace {
-std::string number(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 void require(bool ok, const char* what, double value, const char* allowed) {
   if (!ok)
-    throw std::invalid_argument(std::string(what) + " = " + number(value) +
+    throw std::invalid_argument(std::string(what) + " = " + dem::format_number(value) +
                                 " is not allowed: " + allowed);
 }
 }  // namespace
@@ -122,8 +117,8 @@ BisectionResult DissipationBisection::solve(
   throw std::runtime_error(
       "water-element dissipation: the bisection for beta did not bracket the target pore "
       "pressure ratio " +
-      number(target_) + " (last beta " + number(result.beta) + " gave " +
-      number(result.pressure_ratio) + " after " + std::to_string(max_iterations_) +
+      dem::format_number(target_) + " (last beta " + dem::format_number(result.beta) + " gave " +
+      dem::format_number(result.pressure_ratio) + " after " + std::to_string(max_iterations_) +
       " iterations); the DEM pore pressure must grow with beta and reach the target in [0, 1]");
 }
 
@@ -147,11 +142,12 @@ void WaterElementParameters::parse_parameters(const ParameterValues& given) {
   bisection_tolerance = values.get_real("Bisection tolerance");
   max_bisection_iterations = static_cast<int>(values.get_integer("Bisection iterations"));
   if (!(water_compressibility > 0))
-    throw InputError(values.full_path("Water compressibility"), number(water_compressibility),
+    throw InputError(values.full_path("Water compressibility"),
+                     dem::format_number(water_compressibility),
                      "a compressibility > 0 (water at 20 C: 4.5e-10 1/Pa)");
   if (!(bisection_tolerance > 0))
-    throw InputError(values.full_path("Bisection tolerance"), number(bisection_tolerance),
-                     "a tolerance > 0");
+    throw InputError(values.full_path("Bisection tolerance"),
+                     dem::format_number(bisection_tolerance), "a tolerance > 0");
   values.leave_subsection();
 }
 

@@ -6,16 +6,6 @@
 
 namespace sandbridge::spf {
 
-namespace {
-
-std::string number(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
-}  // namespace
-
 void GridParameters::declare_parameters(dem::ParameterSchema& s) {
   s.enter_subsection("SPF");
   s.enter_subsection("Flow grid");
@@ -61,12 +51,12 @@ void GridParameters::parse_parameters(const dem::ParameterValues& v_in) {
 void GridParameters::check() const {
   const std::string sec = "SPF/Flow grid/";
   if (!(inner_radius > 0.0))
-    throw dem::InputError(sec + "inner radius", number(inner_radius), "> 0 m");
+    throw dem::InputError(sec + "inner radius", dem::format_number(inner_radius), "> 0 m");
   if (!(outer_radius > inner_radius))
-    throw dem::InputError(sec + "outer radius", number(outer_radius),
-                          "> inner radius (" + number(inner_radius) + " m)");
+    throw dem::InputError(sec + "outer radius", dem::format_number(outer_radius),
+                          "> inner radius (" + dem::format_number(inner_radius) + " m)");
   if (!(height > 0.0))
-    throw dem::InputError(sec + "height", number(height), "> 0 m");
+    throw dem::InputError(sec + "height", dem::format_number(height), "> 0 m");
   if (n_r < 1)
     throw dem::InputError(sec + "blocks r", std::to_string(n_r), ">= 1");
   if (n_theta < 3)

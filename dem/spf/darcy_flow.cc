@@ -9,12 +9,6 @@ namespace sandbridge::spf {
 
 namespace {
 
-std::string number(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
 constexpr double kDarcy = 9.869233e-13;  // m^2
 
 }  // namespace
@@ -51,13 +45,14 @@ void FlowParameters::parse_parameters(const dem::ParameterValues& v_in) {
 void FlowParameters::check() const {
   const std::string sec = "SPF/Darcy flow/";
   if (!(viscosity > 0.0))
-    throw dem::InputError(sec + "viscosity", number(viscosity), "> 0 Pa s");
+    throw dem::InputError(sec + "viscosity", dem::format_number(viscosity), "> 0 Pa s");
   if (!(compressibility > 0.0))
-    throw dem::InputError(sec + "fluid compressibility", number(compressibility), "> 0 1/Pa");
+    throw dem::InputError(sec + "fluid compressibility", dem::format_number(compressibility),
+                          "> 0 1/Pa");
   if (!(permeability > 0.0))
-    throw dem::InputError(sec + "permeability", number(permeability), "> 0 m^2");
+    throw dem::InputError(sec + "permeability", dem::format_number(permeability), "> 0 m^2");
   if (!(porosity > 0.0 && porosity <= 1.0))
-    throw dem::InputError(sec + "porosity", number(porosity), "0 < phi <= 1");
+    throw dem::InputError(sec + "porosity", dem::format_number(porosity), "0 < phi <= 1");
 }
 
 DarcyFlow::DarcyFlow(const GridParameters& grid, const FlowParameters& flow)
@@ -105,8 +100,8 @@ void DarcyFlow::set_permeability(std::vector<double> k) {
     throw std::invalid_argument("DarcyFlow::set_permeability: one value per block expected");
   for (std::size_t b = 0; b < k.size(); ++b)
     if (!(k[b] > 0.0))
-      throw dem::InputError("SPF permeability of block " + std::to_string(b), number(k[b]),
-                            "> 0 m^2");
+      throw dem::InputError("SPF permeability of block " + std::to_string(b),
+                            dem::format_number(k[b]), "> 0 m^2");
   k_ = std::move(k);
   assembled_ = false;
   factorised_ = false;
@@ -117,8 +112,8 @@ void DarcyFlow::set_porosity(std::vector<double> phi) {
     throw std::invalid_argument("DarcyFlow::set_porosity: one value per block expected");
   for (std::size_t b = 0; b < phi.size(); ++b)
     if (!(phi[b] > 0.0 && phi[b] <= 1.0))
-      throw dem::InputError("SPF porosity of block " + std::to_string(b), number(phi[b]),
-                            "0 < phi <= 1");
+      throw dem::InputError("SPF porosity of block " + std::to_string(b),
+                            dem::format_number(phi[b]), "0 < phi <= 1");
   phi_ = std::move(phi);
   assembled_ = false;
   factorised_ = false;
@@ -151,9 +146,10 @@ void DarcyFlow::set_outer_pressure_schedule(std::vector<std::pair<double, double
     throw dem::InputError("SPF outer pressure schedule", "(empty)", "at least one (t, P) point");
   for (std::size_t s = 1; s < schedule.size(); ++s)
     if (!(schedule[s].first > schedule[s - 1].first))
-      throw dem::InputError(
-          "SPF outer pressure schedule time", number(schedule[s].first),
-          "times increasing strictly (previous " + number(schedule[s - 1].first) + " s)");
+      throw dem::InputError("SPF outer pressure schedule time",
+                            dem::format_number(schedule[s].first),
+                            "times increasing strictly (previous " +
+                                dem::format_number(schedule[s - 1].first) + " s)");
   outer_mode_ = OuterMode::schedule;
   outer_schedule_ = std::move(schedule);
 }
@@ -339,7 +335,7 @@ void DarcyFlow::solve_steady() {
 
 void DarcyFlow::advance(double dt) {
   if (!(dt > 0.0))
-    throw dem::InputError("SPF flow time step", number(dt), "> 0 s");
+    throw dem::InputError("SPF flow time step", dem::format_number(dt), "> 0 s");
   p_old_ = p_;
   time_ += dt;
   apply_boundary_values();

@@ -12,12 +12,6 @@ namespace sandbridge::spf {
 
 namespace {
 
-std::string number(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.6g", v);
-  return buffer;
-}
-
 constexpr double kDarcy = 9.869233e-13;
 
 double relative_change(double now, double before) {
@@ -29,8 +23,9 @@ double relative_change(double now, double before) {
 
 double kozeny_carman_tortike(double k0, double phi0, double eps_v) {
   if (!(eps_v > -phi0))
-    throw std::domain_error("kozeny_carman_tortike: volumetric strain " + number(eps_v) +
-                            " closes the pore space (phi_0 = " + number(phi0) + ")");
+    throw std::domain_error("kozeny_carman_tortike: volumetric strain " +
+                            dem::format_number(eps_v) +
+                            " closes the pore space (phi_0 = " + dem::format_number(phi0) + ")");
   const double a = 1.0 + eps_v / phi0;
   return k0 * a * a * a / (1.0 + eps_v);  // Eq. 3.19
 }
@@ -86,15 +81,18 @@ void PermeabilityParameters::parse_parameters(const dem::ParameterValues& v_in) 
 void PermeabilityParameters::check() const {
   const std::string sec = "SPF/Permeability update/";
   if (!(sphere_size > 0.0))
-    throw dem::InputError(sec + "measurement sphere size", number(sphere_size), "> 0");
+    throw dem::InputError(sec + "measurement sphere size", dem::format_number(sphere_size), "> 0");
   if (min_particles < 1)
     throw dem::InputError(sec + "minimum particles", std::to_string(min_particles), ">= 1");
   if (!(sanded_porosity > 0.0 && sanded_porosity < 1.0))
-    throw dem::InputError(sec + "sanded porosity", number(sanded_porosity), "0 < T < 1");
+    throw dem::InputError(sec + "sanded porosity", dem::format_number(sanded_porosity),
+                          "0 < T < 1");
   if (!(max_permeability > 0.0))
-    throw dem::InputError(sec + "sanded permeability", number(max_permeability), "> 0 m^2");
+    throw dem::InputError(sec + "sanded permeability", dem::format_number(max_permeability),
+                          "> 0 m^2");
   if (!(max_porosity > 0.0 && max_porosity <= 1.0))
-    throw dem::InputError(sec + "sanded flow porosity", number(max_porosity), "0 < n <= 1");
+    throw dem::InputError(sec + "sanded flow porosity", dem::format_number(max_porosity),
+                          "0 < n <= 1");
 }
 
 double measurement_radius(const CylindricalGrid& grid, std::size_t b, double sphere_size) {
@@ -166,7 +164,7 @@ PermeabilityUpdate::PermeabilityUpdate(const PermeabilityParameters& p, const Cy
 
 void PermeabilityUpdate::initialise(const dem::ParticleSystem& ps, double k0) {
   if (!(k0 > 0.0))
-    throw dem::InputError("SPF/Darcy flow/permeability", number(k0), "> 0 m^2");
+    throw dem::InputError("SPF/Darcy flow/permeability", dem::format_number(k0), "> 0 m^2");
   last_ = measure_blocks(grid_, ps, p_.sphere_size, inside_);
   const std::size_t nb = grid_.n_blocks();
   std::size_t fewest = last_.empty() ? 0 : last_[0].n_particles, worst = 0;

@@ -13,11 +13,6 @@ Vec3 unit(const Vec3& v) {
     throw InputError("Wall/direction", "zero vector", "a non-zero direction");
   return (1.0 / l) * v;
 }
-std::string number(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
 }  // namespace
 
 Wall Wall::plane(const Vec3& point, const Vec3& inward_normal, double area) {
@@ -32,7 +27,7 @@ Wall Wall::plane(const Vec3& point, const Vec3& inward_normal, double area) {
 Wall Wall::cylinder(const Vec3& axis_point, const Vec3& axis, double radius, double height,
                     bool particles_inside) {
   if (!(radius > 0.0))
-    throw InputError("Wall/radius", number(radius), "> 0 m");
+    throw InputError("Wall/radius", dem::format_number(radius), "> 0 m");
   Wall w;
   w.shape = particles_inside ? WallShape::cylinder_inside : WallShape::cylinder_outside;
   w.point = axis_point;
@@ -118,7 +113,7 @@ void Wall::parse_parameters(const ParameterValues& v) {
   servo_gain_factor = v.get_real("servo gain factor");
   servo_max_velocity = v.get_real("servo max velocity");
   if (stiffness < 0.0)
-    throw InputError(v.full_path("stiffness"), number(stiffness), ">= 0 N/m");
+    throw InputError(v.full_path("stiffness"), dem::format_number(stiffness), ">= 0 N/m");
 }
 
 }  // namespace sandbridge::dem
