@@ -13,6 +13,7 @@ add_library(sandbridge_dem
   verify/impact.cc
   measure/measurement.cc
   packing/box_sample.cc
+  production/sand_production.cc
 )
 target_include_directories(sandbridge_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_dem
