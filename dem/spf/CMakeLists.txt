@@ -5,6 +5,7 @@ add_library(sandbridge_spf
   seepage.cc
   permeability.cc
   cycle.cc
+  loading_schedule.cc
 )
 target_include_directories(sandbridge_spf PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_spf

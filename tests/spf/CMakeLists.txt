@@ -1,5 +1,5 @@
 # SPF tests (link sandbridge_spf).
-foreach(name darcy seepage permeability cycle)
+foreach(name darcy seepage permeability cycle schedule)
   add_executable(test_spf_${name} test_${name}.cc)
   target_link_libraries(test_spf_${name} PRIVATE sandbridge_spf GTest::gtest_main sandbridge_warnings)
   gtest_discover_tests(test_spf_${name} PROPERTIES LABELS spf)
