@@ -13,6 +13,7 @@ add_library(sandbridge_bridge
   scenes/analytic_scenes.cc
   scenes/dem_scenes.cc
   scenes/fem_scenes.cc
+  scenes/sanding_output.cc
   verify/registry.cc
   verify/analytic_cases.cc
   verify/dem_cases.cc

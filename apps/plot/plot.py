@@ -35,9 +35,15 @@ def main(spec_path):
                 sys.exit(f"plot: column '{column}' not in {s['csv']} (has {list(table)})")
         x = [v * xs for v in table[s["x"]]]
         y = [v * ys for v in table[s["y"]]]
-        ax.plot(x, y, s.get("style", "-"), label=s.get("label", s["y"]))
+        style = s.get("style", "-")
+        marker_size = 2 if style.endswith(".") else None
+        ax.plot(x, y, style, label=s.get("label", s["y"]), markersize=marker_size)
     for x in spec.get("vertical_lines", []):
         ax.axvline(x * xs, color="grey", linestyle=":", linewidth=1)
+    for r in spec.get("circles", []):
+        ax.add_patch(plt.Circle((0.0, 0.0), r * xs, fill=False, color="black", linewidth=1))
+    if spec.get("equal_aspect", False):
+        ax.set_aspect("equal", adjustable="datalim")
     ax.set_title(spec.get("title", ""))
     ax.set_xlabel(spec.get("xlabel", ""))
     ax.set_ylabel(spec.get("ylabel", ""))

@@ -101,6 +101,8 @@ void RunContext::plot(const std::string& name, const PlotSpec& spec) {
   j["vertical_lines"] = spec.vertical_lines;
   j["x_scale"] = spec.x_scale;
   j["y_scale"] = spec.y_scale;
+  j["equal_aspect"] = spec.equal_aspect;
+  j["circles"] = spec.circles;
   j["output"] = (output_dir_ / "plots" / (name + ".png")).string();
   for (const auto& s : spec.series)
     j["series"].push_back({{"csv", (output_dir_ / s.csv).string()},

@@ -36,7 +36,9 @@ struct PlotSpec {
   std::vector<PlotSeries> series;
   std::vector<double> vertical_lines;  ///< x positions to mark, e.g. a plastic radius
   double x_scale = 1.0;                ///< factor applied to x values before drawing (1e3: m to mm)
-  double y_scale = 1.0;  ///< factor applied to y values before drawing (1e-6: Pa to MPa)
+  double y_scale = 1.0;         ///< factor applied to y values before drawing (1e-6: Pa to MPa)
+  bool equal_aspect = false;    ///< same scale on both axes (maps of a section)
+  std::vector<double> circles;  ///< radii of circles about the origin to draw, e.g. the well
 };
 
 class RunContext {
