@@ -99,7 +99,10 @@ IterationReport SpfCycle::iterate() {
 
   t0 = std::chrono::steady_clock::now();
   const double seepage_before = seepage_.seconds();
-  sim_.step(p_.dem_steps);  // the seepage coupling acts at every step
+  if (stepper_)
+    stepper_(sim_, p_.dem_steps);  // the seepage coupling acts at every step
+  else
+    sim_.step(p_.dem_steps);
   r.dem_seconds = seconds_since(t0);
   r.seepage_seconds = seepage_.seconds() - seepage_before;
 

@@ -8,6 +8,7 @@
 // d(phi)/dt per block from the porosity change of the last iteration, or solved for its steady
 // state when `steady flow` is set.
 
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -56,6 +57,12 @@ class SpfCycle {
   /// Iterates until converged or max_iterations; returns every iteration's report.
   std::vector<IterationReport> run();
 
+  /// Replaces how the N DEM steps of an iteration are run (default: Simulation::step(N)); a
+  /// sanding scene passes one that removes produced grains between steps.
+  void set_dem_stepper(std::function<void(dem::Simulation&, long)> stepper) {
+    stepper_ = std::move(stepper);
+  }
+
   const PermeabilityUpdate& permeability() const { return update_; }
   const SeepageCoupling& seepage() const { return seepage_; }
 
@@ -66,6 +73,7 @@ class SpfCycle {
   PermeabilityUpdate update_;
   SeepageCoupling seepage_;
   std::vector<double> previous_porosity_;
+  std::function<void(dem::Simulation&, long)> stepper_;
   int iteration_ = 0;
   bool initialised_ = false;
 };

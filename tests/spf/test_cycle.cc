@@ -110,6 +110,30 @@ TEST(SpfCycle, FixedPackingConvergesAtOnce) {
   EXPECT_EQ(flow.n_factorisations(), 1);
 }
 
+TEST(SpfCycle, ACustomDemStepperRunsTheStepsOfEachIteration) {
+  FlowParameters f;
+  DarcyFlow flow(small_grid(), f);
+  dem::Simulation sim;
+  open_box(sim);
+  add_lattice(sim, true, 2);
+  sim.setup();
+  CycleParameters cp;
+  cp.dem_steps = 30;
+  cp.steady_flow = true;
+  SpfCycle cycle(sim, flow, PermeabilityParameters{}, cp);
+  long calls = 0, steps = 0;
+  cycle.set_dem_stepper([&](dem::Simulation& s, long n) {
+    ++calls;
+    steps += n;
+    s.step(n);
+  });
+  cycle.iterate();
+  cycle.iterate();
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(steps, 60);
+  EXPECT_EQ(sim.n_steps(), 60);
+}
+
 TEST(SpfCycle, FreePackingChangesTheBlocks) {
   FlowParameters f;
   f.outer_pressure = 2.0e6;  // strong enough to move grains by a spacing in 100 steps
