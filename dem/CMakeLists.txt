@@ -12,7 +12,11 @@ add_library(sandbridge_dem
   bench/bench.cc
   verify/impact.cc
   measure/measurement.cc
+  measure/sector.cc
   packing/box_sample.cc
+  packing/size_distribution.cc
+  packing/radius_expansion.cc
+  packing/drilling.cc
 )
 target_include_directories(sandbridge_dem PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_dem

@@ -38,6 +38,14 @@ Measurement measure(const Simulation& sim, const MeasurementSphere& region) {
     }
   }
   m.porosity = 1.0 - solid / v_region;
+  measure_inside(sim, inside, v_inside, m);
+  return m;
+}
+
+void measure_inside(const Simulation& sim, const std::vector<char>& inside, double v_inside,
+                    Measurement& m) {
+  const ParticleSystem& p = sim.particles();
+  const Domain& domain = sim.domain();
   std::array<double, 9> sum{};
   std::size_t contacts = 0;
   auto add = [&](std::size_t a, const Vec3& arm, const Vec3& f) {
@@ -85,7 +93,83 @@ Measurement measure(const Simulation& sim, const MeasurementSphere& region) {
             0.5 * scale *
             (sum[static_cast<std::size_t>(3 * i + j)] + sum[static_cast<std::size_t>(3 * j + i)]);
   }
-  return m;
+  // Positions as seen from the first particle inside, so that periodic images stay together.
+  std::vector<Vec3> points, velocities;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (inside[i]) {
+      const Vec3 ref = points.empty() ? p.position(i) : points.front();
+      points.push_back(ref + domain.minimum_image(p.position(i) - ref));
+      velocities.push_back(p.velocity(i));
+    }
+  const GradientFit fit = fit_gradient(points, velocities);
+  if (fit.defined)
+    m.strain_rate = fit.symmetric();
+}
+
+std::array<double, 9> GradientFit::symmetric() const {
+  std::array<double, 9> s{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      s[static_cast<std::size_t>(3 * i + j)] =
+          0.5 * (gradient[static_cast<std::size_t>(3 * i + j)] +
+                 gradient[static_cast<std::size_t>(3 * j + i)]);
+  return s;
+}
+
+std::array<double, 9> GradientFit::skew() const {
+  std::array<double, 9> s{};
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      s[static_cast<std::size_t>(3 * i + j)] =
+          0.5 * (gradient[static_cast<std::size_t>(3 * i + j)] -
+                 gradient[static_cast<std::size_t>(3 * j + i)]);
+  return s;
+}
+
+GradientFit fit_gradient(const std::vector<Vec3>& points, const std::vector<Vec3>& values) {
+  GradientFit fit;
+  const std::size_t n = points.size();
+  if (n < 4 || values.size() != n)
+    return fit;
+  Vec3 x_mean, v_mean;
+  for (std::size_t k = 0; k < n; ++k) {
+    x_mean += points[k];
+    v_mean += values[k];
+  }
+  x_mean = (1.0 / static_cast<double>(n)) * x_mean;
+  v_mean = (1.0 / static_cast<double>(n)) * v_mean;
+  // Normal equations of min sum |v_p - v_mean - G (x_p - x_mean)|^2: G M = B with
+  // M = sum dx dx^T, B = sum dv dx^T.
+  double m[3][3] = {}, b[3][3] = {};
+  for (std::size_t k = 0; k < n; ++k) {
+    const Vec3 dx = points[k] - x_mean, dv = values[k] - v_mean;
+    const double x[3] = {dx.x, dx.y, dx.z}, v[3] = {dv.x, dv.y, dv.z};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        m[i][j] += x[i] * x[j];
+        b[i][j] += v[i] * x[j];
+      }
+  }
+  // M^-1 from its adjugate. Points in one plane (or line) leave M singular: no gradient across.
+  double adj[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      const int i1 = (j + 1) % 3, i2 = (j + 2) % 3, j1 = (i + 1) % 3, j2 = (i + 2) % 3;
+      adj[i][j] = m[i1][j1] * m[i2][j2] - m[i1][j2] * m[i2][j1];
+    }
+  const double det = m[0][0] * adj[0][0] + m[0][1] * adj[1][0] + m[0][2] * adj[2][0];
+  const double scale = (m[0][0] + m[1][1] + m[2][2]) / 3.0;
+  if (!(scale > 0.0) || !(det > 1.0e-12 * scale * scale * scale))
+    return fit;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double g = 0.0;
+      for (int k = 0; k < 3; ++k)
+        g += b[i][k] * adj[k][j];
+      fit.gradient[static_cast<std::size_t>(3 * i + j)] = g / det;
+    }
+  fit.defined = true;
+  return fit;
 }
 
 }  // namespace sandbridge::dem

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <vector>
 
 #include "dem/core/vec3.h"
 
@@ -28,10 +29,30 @@ struct Measurement {
   /// sigma = -(1 - n) / sum V_p * sum_p sum_c (x_c - x_p) (x) F_c (Eq. 4.24, PFC's form with the
   /// porosity correction).
   std::array<double, 9> stress{};
+  /// Strain rate (1/s), row-major, tension positive: the symmetric part of the best-fit velocity
+  /// gradient of the particles inside (velocity_gradient_fit); zero when it is not defined.
+  std::array<double, 9> strain_rate{};
   double mean_stress() const { return (stress[0] + stress[4] + stress[8]) / 3.0; }
 };
 
+/// Least-squares fit of values v_p = a + G (x_p - x_mean) over points x_p: the best-fit
+/// gradient G (row-major, G[3 i + j] = d v_i / d x_j). With velocities it is the velocity
+/// gradient; with displacements the displacement gradient.
+struct GradientFit {
+  bool defined = false;  ///< false with fewer than four points not in one plane
+  std::array<double, 9> gradient{};
+  std::array<double, 9> symmetric() const;  ///< (G + G^T) / 2: strain rate (strain)
+  std::array<double, 9> skew() const;       ///< (G - G^T) / 2: spin (rotation)
+};
+GradientFit fit_gradient(const std::vector<Vec3>& points, const std::vector<Vec3>& values);
+
 /// Measures a region of the current state (periodic images through the domain).
 Measurement measure(const Simulation& sim, const MeasurementSphere& region);
+
+/// The part common to every region shape: given which particles are inside (their centre), the
+/// region's porosity and its particles' solid volume, fills the coordination number, the
+/// average stress (Eq. 4.24) and the strain rate of `m`.
+void measure_inside(const Simulation& sim, const std::vector<char>& inside,
+                    double particle_volume_inside, Measurement& m);
 
 }  // namespace sandbridge::dem

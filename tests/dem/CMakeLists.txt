@@ -5,6 +5,13 @@ foreach(name kernels impact bond threads measure walls_coupling)
   gtest_discover_tests(test_dem_${name} PROPERTIES LABELS dem)
 endforeach()
 
+# Sample preparation (packing, consolidation, bonding, drilling) and measurement regions.
+foreach(name sample_preparation measure_sector)
+  add_executable(test_dem_${name} test_${name}.cc)
+  target_link_libraries(test_dem_${name} PRIVATE sandbridge_dem GTest::gtest_main sandbridge_warnings)
+  gtest_discover_tests(test_dem_${name} PROPERTIES LABELS dem)
+endforeach()
+
 # Stand-alone benchmark driver (not a test, not built by default).
 add_executable(dem_bench_standalone EXCLUDE_FROM_ALL bench_main.cc
   ${PROJECT_SOURCE_DIR}/apps/bench/bench_dem.cc)

@@ -1,0 +1,206 @@
+// Sample preparation: size distributions, radius expansion in cylinders, servo consolidation,
+// bonding and drilling.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+
+#include "dem/contact/parallel_bond.h"
+#include "dem/core/simulation.h"
+#include "dem/packing/drilling.h"
+#include "dem/packing/radius_expansion.h"
+#include "dem/packing/size_distribution.h"
+
+namespace sandbridge::dem {
+namespace {
+
+TEST(SizeDistribution, TableMassFractionsAreReproducedBySampling) {
+  const SizeDistribution d = SizeDistribution::table({{0.8e-3, 0.0}, {1.6e-3, 0.3}, {2.6e-3, 1.0}});
+  d.check();
+  EXPECT_DOUBLE_EQ(d.cumulative_mass_fraction(1.6e-3), 0.3);
+  EXPECT_DOUBLE_EQ(d.cumulative_mass_fraction(2.6e-3), 1.0);
+  std::mt19937_64 rng(7);
+  double below = 0.0, total = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const double r = d.sample_radius(rng);
+    ASSERT_GE(r, 0.4e-3);
+    ASSERT_LE(r, 1.3e-3);
+    total += r * r * r;
+    if (2.0 * r < 1.6e-3)
+      below += r * r * r;
+  }
+  // The mass fraction of 200,000 grains scatters by about 0.001 (one standard error).
+  EXPECT_NEAR(below / total, 0.3, 0.005);
+}
+
+TEST(SizeDistribution, UniformRadiiFollowTheVolumeLaw) {
+  const SizeDistribution d = SizeDistribution::uniform(0.4e-3, 1.3e-3);
+  std::mt19937_64 rng(3);
+  double below = 0.0, total = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const double r = d.sample_radius(rng);
+    total += r * r * r;
+    if (r < 0.9e-3)
+      below += r * r * r;
+  }
+  EXPECT_NEAR(below / total, d.cumulative_mass_fraction(1.8e-3), 0.005);
+}
+
+TEST(SizeDistribution, BadTablesAreRefusedWithTheParameterNamed) {
+  EXPECT_THROW(parse_size_table("Packing/size table", "0.8e-3:0, 1e-3"), InputError);
+  EXPECT_THROW(parse_size_table("Packing/size table", "0.8e-3:0, x:1"), InputError);
+  try {
+    SizeDistribution::table({{1e-3, 0.0}, {0.9e-3, 1.0}}).check("Packing/");
+    FAIL() << "decreasing diameters accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.parameter(), "Packing/size table");
+    EXPECT_NE(std::string(e.what()).find("increasing"), std::string::npos);
+  }
+  EXPECT_THROW(SizeDistribution::table({{1e-3, 0.0}, {2e-3, 0.9}}).check(), InputError);
+  EXPECT_THROW(SizeDistribution::uniform(2e-3, 1e-3).check(), InputError);
+}
+
+/// A small cylinder of about 150 grains (soft contacts so that the time step is large).
+RadiusExpansionParameters small_cylinder() {
+  RadiusExpansionParameters q;
+  q.vessel.shape = VesselShape::cylinder;
+  q.vessel.outer_radius = 4.0e-3;
+  q.vessel.height = 6.0e-3;
+  q.sizes = SizeDistribution::uniform(0.5e-3, 0.8e-3);
+  q.target_porosity = 0.42;
+  q.expansion_stages = 5;
+  q.steps_per_stage = 300;
+  q.max_equilibrium_steps = 20000;
+  return q;
+}
+
+void soft_contacts(Simulation& sim) {
+  sim.contact().contact_modulus = 1.0e8;
+  sim.contact().friction = 0.5;
+}
+
+TEST(RadiusExpansion, SameSeedSameSampleOtherSeedOtherSample) {
+  RadiusExpansionParameters q = small_cylinder();
+  q.max_equilibrium_steps = 500;
+  Simulation a, b, c;
+  for (Simulation* s : {&a, &b, &c})
+    soft_contacts(*s);
+  pack_by_radius_expansion(a, q);
+  pack_by_radius_expansion(b, q);
+  q.seed = 2;
+  pack_by_radius_expansion(c, q);
+  ASSERT_EQ(a.particles().size(), b.particles().size());
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    ASSERT_EQ(a.particles().x[i], b.particles().x[i]);
+    ASSERT_EQ(a.particles().radius[i], b.particles().radius[i]);
+  }
+  EXPECT_NE(a.particles().x[0], c.particles().x[0]);
+}
+
+TEST(RadiusExpansion, CylinderReachesAReachablePorosityAndConsolidates) {
+  Simulation sim;
+  soft_contacts(sim);
+  const RadiusExpansionParameters q = small_cylinder();
+  const PackingResult r = pack_by_radius_expansion(sim, q);
+  EXPECT_TRUE(r.target_reached) << r.message;
+  EXPECT_NEAR(r.porosity, q.target_porosity, 0.005);
+  EXPECT_LT(r.unbalanced_force_ratio, 0.01);
+  const ParticleSystem& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_LT(std::hypot(p.x[i], p.y[i]), q.vessel.outer_radius);
+    ASSERT_GT(p.z[i], 0.0);
+    ASSERT_LT(p.z[i], q.vessel.height);
+  }
+  // Unequal radial and axial stresses, servo to 1 % and unbalanced force below 1 %.
+  const CylinderConsolidationResult c =
+      consolidate_cylinder(sim, r.walls, 1.0e5, 2.0e5, 0.01, 0.01, 200000);
+  ASSERT_TRUE(c.converged);
+  EXPECT_NEAR(c.radial_stress, 1.0e5, 1.0e3);
+  EXPECT_NEAR(c.axial_stress, 2.0e5, 2.0e3);
+  EXPECT_LT(c.unbalanced_force_ratio, 0.01);
+  EXPECT_GT(vessel_porosity(sim, r.walls), 0.3);
+  std::printf(
+      "cylinder: %zu grains, porosity %.4f (target %.2f) after %ld steps; consolidated in "
+      "%ld steps to sigma_r %.5g, sigma_z %.5g Pa, porosity %.4f\n",
+      r.n_particles, r.porosity, q.target_porosity, r.steps, c.steps, c.radial_stress,
+      c.axial_stress, vessel_porosity(sim, r.walls));
+}
+
+TEST(RadiusExpansion, HollowCylinderKeepsTheHoleFree) {
+  Simulation sim;
+  soft_contacts(sim);
+  RadiusExpansionParameters q = small_cylinder();
+  q.vessel.shape = VesselShape::hollow_cylinder;
+  q.vessel.inner_radius = 1.5e-3;
+  q.vessel.outer_radius = 5.0e-3;
+  const PackingResult r = pack_by_radius_expansion(sim, q);
+  ASSERT_TRUE(r.walls.has_inner());
+  const ParticleSystem& p = sim.particles();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    ASSERT_GT(std::hypot(p.x[i], p.y[i]), q.vessel.inner_radius);
+  EXPECT_TRUE(r.target_reached) << r.message;
+  const CylinderConsolidationResult c =
+      consolidate_cylinder(sim, r.walls, 1.0e5, 1.0e5, 0.01, 0.01, 200000);
+  EXPECT_TRUE(c.converged);
+  EXPECT_NEAR(c.inner_stress, 1.0e5, 1.0e3);
+}
+
+TEST(RadiusExpansion, AnUnreachablePorosityIsReportedWithWhatWasReached) {
+  Simulation sim;
+  soft_contacts(sim);
+  RadiusExpansionParameters q = small_cylinder();
+  q.target_porosity = 0.15;  // denser than any random sphere packing
+  const PackingResult r = pack_by_radius_expansion(sim, q);
+  EXPECT_FALSE(r.target_reached);
+  EXPECT_GT(r.porosity, q.target_porosity + 0.005);
+  EXPECT_NE(r.message.find("not reached"), std::string::npos);
+  std::printf("%s\n", r.message.c_str());
+}
+
+TEST(Drilling, RemovesExactlyTheGrainsInsideTheHoleAndTheirBonds) {
+  Simulation sim;
+  soft_contacts(sim);
+  const PackingResult r = pack_by_radius_expansion(sim, small_cylinder());
+  ASSERT_TRUE(r.target_reached);
+  BondParameters bp;
+  bp.degree_of_bonding = 1.0;
+  bp.gap_tolerance = 1.0e-6;
+  const double modulus = 1.0e9;
+  const std::size_t n_bonds = bond_sample(sim, bp, modulus, 0.2, 5);
+  ASSERT_GT(n_bonds, sim.particles().size());
+  const BondSet& bonds = sim.bonds();
+  const ParticleSystem& p = sim.particles();
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    const double kn = modulus / (p.radius[bonds.i[b]] + p.radius[bonds.j[b]]);
+    ASSERT_DOUBLE_EQ(bonds.properties[b].normal_stiffness, kn);
+    ASSERT_DOUBLE_EQ(bonds.properties[b].shear_stiffness, 0.2 * kn);
+  }
+  const double hole = 1.5e-3;
+  std::size_t expected = 0;
+  double expected_mass = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (std::hypot(p.x[i], p.y[i]) < hole) {
+      ++expected;
+      expected_mass += p.mass[i];
+    }
+  ASSERT_GT(expected, 0u);
+  const std::size_t intact_before = bonds.n_intact();
+  const DrillResult d = drill_hole(sim, {0, 0, 0}, {0, 0, 1}, hole, 200);
+  EXPECT_EQ(d.n_removed, expected);
+  EXPECT_NEAR(d.removed_mass, expected_mass, 1e-12 * expected_mass);
+  EXPECT_EQ(bonds.n_intact() + d.n_bonds_removed, intact_before - bonds.breaks.size());
+  for (std::size_t b = 0; b < bonds.size(); ++b) {
+    if (!bonds.broken[b]) {
+      ASSERT_FALSE(p.is_removed(bonds.i[b]) || p.is_removed(bonds.j[b]));
+    }
+  }
+  sim.step(200);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    ASSERT_TRUE(std::isfinite(p.x[i]));
+  EXPECT_THROW(drill_hole(sim, {0, 0, 0}, {0, 0, 1}, -1.0, 0), InputError);
+}
+
+}  // namespace
+}  // namespace sandbridge::dem
