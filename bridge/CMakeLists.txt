@@ -14,6 +14,8 @@ add_library(sandbridge_bridge
   scenes/dem_scenes.cc
   scenes/fem_scenes.cc
   scenes/sanding_output.cc
+  scenes/dem_material.cc
+  scenes/spf_scenes.cc
   verify/registry.cc
   verify/analytic_cases.cc
   verify/dem_cases.cc
