@@ -23,12 +23,15 @@
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 #include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_sparse_matrix.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
 #include <deal.II/numerics/vector_tools.h>
 
+#include <Epetra_MultiVector.h>
 #include <mpi.h>
+#include <Teuchos_ParameterList.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -142,24 +145,35 @@ class ScaledOperator {
   const Vector<double>& d_;
 };
 
-/// (D P D)^(-1) with P = diag(A_uu, S): one AMG cycle on each diagonal block.
+/// (D P D)^(-1) with the block upper triangular P = [A_uu  A_up; 0  S]: one AMG cycle on the
+/// elastic block A_uu and one on the fixed-stress approximation S of the (positive) Schur
+/// complement. With exact block solves, P^(-1) K differs from the identity only through S minus
+/// the true Schur complement, so the Krylov count does not grow with the mesh once the AMG cycles
+/// are mesh independent.
 class BlockPreconditioner {
  public:
-  BlockPreconditioner(const TrilinosWrappers::PreconditionAMG& amg_u,
+  BlockPreconditioner(const SparseMatrix<double>& system,
+                      const TrilinosWrappers::PreconditionAMG& amg_u,
                       const TrilinosWrappers::PreconditionAMG& amg_p, std::size_t n_u,
                       const Vector<double>& d)
-      : amg_u_(amg_u), amg_p_(amg_p), n_u_(n_u), d_(d) {}
+      : system_(system), amg_u_(amg_u), amg_p_(amg_p), n_u_(n_u), d_(d) {}
   void vmult(Vector<double>& dst, const Vector<double>& src) const {
     const std::size_t n = src.size(), n_p = n - n_u_;
     Vector<double> su(n_u_), sp(n_p), yu(n_u_), yp(n_p);
-    for (std::size_t i = 0; i < n_u_; ++i) {
-      su[i] = src[i] / d_[i];
-    }
     for (std::size_t i = 0; i < n_p; ++i) {
       sp[i] = src[n_u_ + i] / d_[n_u_ + i];
     }
-    amg_u_.vmult(yu, su);
     amg_p_.vmult(yp, sp);
+    // r_u - A_up y_p, with A_up applied through the full system matrix.
+    Vector<double> x(n), ax(n);
+    for (std::size_t i = 0; i < n_p; ++i) {
+      x[n_u_ + i] = yp[i];
+    }
+    system_.vmult(ax, x);
+    for (std::size_t i = 0; i < n_u_; ++i) {
+      su[i] = src[i] / d_[i] - ax[i];
+    }
+    amg_u_.vmult(yu, su);
     for (std::size_t i = 0; i < n_u_; ++i) {
       dst[i] = yu[i] / d_[i];
     }
@@ -169,6 +183,7 @@ class BlockPreconditioner {
   }
 
  private:
+  const SparseMatrix<double>& system_;
   const TrilinosWrappers::PreconditionAMG& amg_u_;
   const TrilinosWrappers::PreconditionAMG& amg_p_;
   std::size_t n_u_;
@@ -465,8 +480,10 @@ struct BiotSolver<dim>::Impl {
   SparseMatrix<double> precond_matrix;  ///< iterative: block diagonal [A 0; 0 S]
   std::unique_ptr<TrilinosWrappers::PreconditionAMG> amg_u, amg_p;
   SparsityPattern sparsity_u, sparsity_p;
-  SparseMatrix<double> block_u, block_p;  ///< diagonal blocks of precond_matrix
-  Vector<double> scaling;                 ///< D = diag(P)^(-1/2), balances the two equations
+  SparseMatrix<double> block_u, block_p;                  ///< diagonal blocks of precond_matrix
+  TrilinosWrappers::SparseMatrix trilinos_u, trilinos_p;  ///< the same, for the AMG set-up
+  std::vector<double> rigid_body_modes;  ///< near null space of A_uu, mode-major, n_u each
+  Vector<double> scaling;                ///< D = diag(P)^(-1/2), balances the two equations
   SolveStatistics stats;
   bool factorized = false;
   std::array<double, 3> matrix_key{{-1.0, -1.0, -1.0}};
@@ -487,6 +504,7 @@ struct BiotSolver<dim>::Impl {
   void setup_constraints();
   void assemble(double c_storage, double c_coupling, double c_flow);
   void solve_linear();
+  void initialize_elasticity_amg();
   void step(double c_storage, double c_coupling, double c_flow);
 };
 
@@ -498,7 +516,8 @@ void BiotSolver<dim>::Impl::setup() {
   fe = std::make_unique<FESystem<dim>>(FE_Q<dim>(degree_u), dim, FE_Q<dim>(1), 1);
   dof_handler.reinit(tria);
   dof_handler.distribute_dofs(*fe);
-  DoFRenumbering::Cuthill_McKee(dof_handler);
+  // No bandwidth renumbering: the displacement dofs of one support point stay consecutive, as
+  // the elasticity AMG expects (initialize_elasticity_amg).
   std::vector<unsigned int> block_component(dim + 1, 0);
   block_component[dim] = 1;
   DoFRenumbering::component_wise(dof_handler, block_component);
@@ -705,9 +724,11 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
         // The cell matrix is needed even when the global matrix is kept: inhomogeneous
         // constraints enter the right-hand side through it.
         for (unsigned int j = 0; j < dofs_per_cell; ++j) {
+          // The mass balance enters with a positive pressure block (its sign flipped), so that
+          // the Schur complement and its fixed-stress approximation are positive definite.
           cell_matrix(i, j) += (two_g * (eps[i] * eps[j]) + lambda * div[i] * div[j] -
-                                alpha * div[i] * phi_p[j] - coupling * phi_p[i] * div[j] -
-                                storage * phi_p[i] * phi_p[j] - flow * (grad_p[i] * grad_p[j])) *
+                                alpha * div[i] * phi_p[j] + coupling * phi_p[i] * div[j] +
+                                storage * phi_p[i] * phi_p[j] + flow * (grad_p[i] * grad_p[j])) *
                                jxw;
         }
         if (iterative && assemble_matrix) {
@@ -721,8 +742,8 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
                 jxw;
           }
         }
-        cell_rhs(i) += (-(sigma0 * eps[i]) + (tau_q * eps[i]) - alpha * p0 * div[i] -
-                        coupling * old_div[q] * phi_p[i] - storage * old_p[q] * phi_p[i]) *
+        cell_rhs(i) += (-(sigma0 * eps[i]) + (tau_q * eps[i]) - alpha * p0 * div[i] +
+                        coupling * old_div[q] * phi_p[i] + storage * old_p[q] * phi_p[i]) *
                        jxw;
       }
     }
@@ -767,7 +788,7 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
         fe_face_values.reinit(cell, f);
         for (unsigned int q = 0; q < n_fq; ++q) {
           for (unsigned int i = 0; i < dofs_per_cell; ++i) {
-            cell_rhs(i) +=
+            cell_rhs(i) -=
                 c_flow * c.value * fe_face_values[p_ex].value(i, q) * fe_face_values.JxW(q);
           }
         }
@@ -800,6 +821,60 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
 }
 
 template <int dim>
+void BiotSolver<dim>::Impl::initialize_elasticity_amg() {
+  // Smoothed aggregation for elasticity needs the rigid body modes as its near null space:
+  // dim translations and dim (dim - 1) / 2 rotations about the origin. The translations alone
+  // (deal.II's constant modes) leave the rotations to be resolved by the smoother, and the cycle
+  // then degrades as the mesh is refined. The displacement dofs of one support point are
+  // consecutive (x, y[, z]), which "PDE equations" = dim relies on to amalgamate them into nodes.
+  const unsigned int n_modes = dim == 2 ? 3 : 6;
+  rigid_body_modes.assign(n_modes * n_u, 0.0);
+  std::map<types::global_dof_index, Point<dim>> support;
+  DoFTools::map_dofs_to_support_points(*mapping, dof_handler, support);
+  std::vector<IndexSet> component_dofs;
+  for (int d = 0; d < dim; ++d) {
+    component_dofs.push_back(
+        DoFTools::extract_dofs(dof_handler, fe->component_mask(FEValuesExtractors::Scalar(d))));
+  }
+  for (int d = 0; d < dim; ++d) {
+    for (const auto i : component_dofs[d]) {
+      const Point<dim>& x = support.at(i);
+      rigid_body_modes[d * n_u + i] = 1.0;
+      // Rotation about axis (a, b): u_a = -x_b, u_b = x_a.
+      const int pairs[3][2] = {{0, 1}, {1, 2}, {0, 2}};
+      const unsigned int n_rot = dim == 2 ? 1 : 3;
+      for (unsigned int r = 0; r < n_rot; ++r) {
+        const int a = pairs[r][0], b = pairs[r][1];
+        double value = 0.0;
+        if (d == a) {
+          value = -x[b];
+        } else if (d == b) {
+          value = x[a];
+        }
+        rigid_body_modes[(dim + r) * n_u + i] = value;
+      }
+    }
+  }
+  TrilinosWrappers::PreconditionAMG::AdditionalData data;
+  data.elliptic = true;
+  data.higher_order_elements = degree_u > 1;
+  data.smoother_sweeps = 2;
+  // Aggregate along every matrix connection: on the radially graded annulus a positive drop
+  // threshold removes the weak tangential couplings of the stretched cells, and the count grew
+  // from 20 to 37 over three refinements (bench fem); with 0 it stays at 21-25.
+  data.aggregation_threshold = 0.0;
+  Teuchos::ParameterList list;
+  std::unique_ptr<Epetra_MultiVector> unused_modes;
+  data.set_parameters(list, unused_modes, trilinos_u);
+  list.set("PDE equations", dim);
+  list.set("null space: type", "pre-computed");
+  list.set("null space: dimension", static_cast<int>(n_modes));
+  list.set("null space: vectors", rigid_body_modes.data());
+  amg_u = std::make_unique<TrilinosWrappers::PreconditionAMG>();
+  amg_u->initialize(trilinos_u, list);
+}
+
+template <int dim>
 void BiotSolver<dim>::Impl::solve_linear() {
   const auto t0 = std::chrono::steady_clock::now();
   if (prm.solver.linear_solver == LinearSolver::direct) {
@@ -818,26 +893,15 @@ void BiotSolver<dim>::Impl::solve_linear() {
       }
       extract_block(precond_matrix, 0, n_u, sparsity_u, block_u);
       extract_block(precond_matrix, n_u, n, sparsity_p, block_p);
-      std::vector<std::vector<bool>> modes;
-      const FEValuesExtractors::Vector u_ex(0);
-      DoFTools::extract_constant_modes(dof_handler, fe->component_mask(u_ex), modes);
-      for (auto& m : modes) {
-        m.resize(n_u);
-      }
-      TrilinosWrappers::PreconditionAMG::AdditionalData data_u;
-      data_u.elliptic = true;
-      data_u.higher_order_elements = degree_u > 1;
-      data_u.smoother_sweeps = 2;
-      data_u.aggregation_threshold = 0.02;
-      data_u.constant_modes = modes;
-      amg_u = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-      amg_u->initialize(block_u, data_u);
+      trilinos_u.reinit(block_u);
+      trilinos_p.reinit(block_p);
+      initialize_elasticity_amg();
       TrilinosWrappers::PreconditionAMG::AdditionalData data_p;
       data_p.elliptic = true;
       data_p.smoother_sweeps = 2;
       data_p.aggregation_threshold = 0.02;
       amg_p = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-      amg_p->initialize(block_p, data_p);
+      amg_p->initialize(trilinos_p, data_p);
       factorized = true;
     }
     // Solve (D A D) y = D b, x = D y: the residual of both equations counts equally.
@@ -847,10 +911,11 @@ void BiotSolver<dim>::Impl::solve_linear() {
       y[i] /= scaling[i];
     }
     const ScaledOperator op(matrix, scaling);
-    const BlockPreconditioner prec(*amg_u, *amg_p, n_u, scaling);
+    const BlockPreconditioner prec(matrix, *amg_u, *amg_p, n_u, scaling);
     SolverControl control(10000, prm.solver.linear_tolerance * b_scaled.l2_norm());
-    SolverGMRES<Vector<double>> gmres(control,
-                                      SolverGMRES<Vector<double>>::AdditionalData(200, true));
+    // Flexible GMRES: the preconditioner contains a matrix product and two AMG cycles, and FGMRES
+    // stays correct should any of them vary between applications.
+    SolverFGMRES<Vector<double>> gmres(control, SolverFGMRES<Vector<double>>::AdditionalData(200));
     gmres.solve(op, y, b_scaled, prec);
     y.scale(scaling);
     solution = y;
@@ -919,8 +984,10 @@ void BiotSolver<dim>::Impl::step(double c_storage, double c_coupling, double c_f
 // ---- Public interface -----------------------------------------------------------------------
 
 template <int dim>
-BiotSolver<dim>::BiotSolver(BiotParameters parameters)
-    : impl_(std::make_unique<Impl>(std::move(parameters))) {
+BiotSolver<dim>::BiotSolver(BiotParameters parameters) {
+  // Before any Trilinos object exists: their constructors query MPI.
+  ensure_mpi_initialized();
+  impl_ = std::make_unique<Impl>(std::move(parameters));
   impl_->prm.check(dim);
   impl_->setup();
 }

@@ -348,10 +348,12 @@ void SolverParameters::declare_parameters(dealii::ParameterHandler& prm) {
                     "In transient mode, start with the instantaneous undrained response to the "
                     "loading. Units: 1.");
   prm.declare_entry("Linear solver", "direct", Selection("direct|iterative"),
-                    "Sparse direct LU, or GMRES with an algebraic multigrid block preconditioner "
-                    "(displacement block and fixed-stress pressure Schur complement).");
+                    "Sparse direct LU, or flexible GMRES with a block upper triangular "
+                    "preconditioner: one algebraic multigrid cycle on the displacement block "
+                    "(rigid body modes as near null space) and one on the fixed-stress "
+                    "approximation of the pressure Schur complement.");
   prm.declare_entry("Linear tolerance", "1e-10", Double(0.),
-                    "Iterative solver: relative residual at which GMRES stops. Units: 1.");
+                    "Iterative solver: relative residual at which FGMRES stops. Units: 1.");
   prm.declare_entry("Nonlinear tolerance", "1e-8", Double(0.),
                     "Plasticity: iterations stop when the relative change of the solution falls "
                     "below this. Units: 1.");

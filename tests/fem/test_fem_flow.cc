@@ -86,18 +86,25 @@ namespace sandbridge::fem {
 namespace {
 
 TEST(FemSolvers, IterativeAgreesWithDirectAndIterationsStayFlat) {
-  // GMRES + AMG block preconditioner against the direct solver on the radial-flow annulus:
-  // fields within 1e-6 relative on four refinement levels. The iteration counts are printed;
-  // they are not yet flat under refinement (about 8, 9, 39, 69), so only a loose bound of 150 is
-  // asserted. Then one transient step (fixed-stress Schur complement active).
+  // FGMRES + block-triangular AMG preconditioner against the direct solver on the radial-flow
+  // annulus: fields within 1e-6 relative on four refinement levels. Then the Krylov count must
+  // stay flat under refinement: from level 2 on (below, the whole block fits ML's coarse direct
+  // solve, 4-5 iterations) the finest count is at most 1.5 times the one at level 2.
   std::vector<unsigned int> iterations;
-  for (unsigned int level = 0; level < 4; ++level) {
+  for (unsigned int level = 0; level < 5; ++level) {
     auto p = radial_flow_problem(level);
-    BiotSolver<2> direct(p);
-    direct.solve_steady();
     p.solver.linear_solver = LinearSolver::iterative;
     BiotSolver<2> iterative(p);
     iterative.solve_steady();
+    iterations.push_back(iterative.last_statistics().linear_iterations);
+    std::printf("level %u: %zu dofs, %u FGMRES iterations\n", level, iterative.n_dofs(),
+                iterations.back());
+    if (level == 4) {
+      break;  // the direct comparison on 75,000 dofs would add seconds and no new information
+    }
+    p.solver.linear_solver = LinearSolver::direct;
+    BiotSolver<2> direct(p);
+    direct.solve_steady();
     const std::vector<std::array<double, 3>> pts = {
         {0.009 * std::cos(0.3), 0.009 * std::sin(0.3), 0}, {0.03, 0.02, 0.0}};
     const auto a = direct.evaluate(pts), b = iterative.evaluate(pts);
@@ -106,11 +113,9 @@ TEST(FemSolvers, IterativeAgreesWithDirectAndIterationsStayFlat) {
       EXPECT_NEAR(b[k].displacement[0] / a[k].displacement[0], 1.0, 1e-6);
       EXPECT_NEAR(b[k].total_stress[1] / a[k].total_stress[1], 1.0, 1e-6);
     }
-    iterations.push_back(iterative.last_statistics().linear_iterations);
-    std::printf("level %u: %zu dofs, %u GMRES iterations\n", level, iterative.n_dofs(),
-                iterations.back());
   }
-  EXPECT_LE(iterations.back(), 150u);
+  EXPECT_LE(iterations.back(), 1.5 * iterations[2]);
+  EXPECT_LE(iterations.back(), 40u);
 
   auto p = radial_flow_problem(1);
   p.material.biot_modulus = 1e12;
@@ -123,7 +128,7 @@ TEST(FemSolvers, IterativeAgreesWithDirectAndIterationsStayFlat) {
   }
   const auto a = direct.evaluate({{0.012, 0.01, 0.0}}),
              b = iterative.evaluate({{0.012, 0.01, 0.0}});
-  std::printf("transient step: %u GMRES iterations\n",
+  std::printf("transient step: %u FGMRES iterations\n",
               iterative.last_statistics().linear_iterations);
   EXPECT_NEAR(b[0].pressure / kPo, a[0].pressure / kPo, 1e-6);
   EXPECT_NEAR(b[0].displacement[0] / a[0].displacement[0], 1.0, 1e-5);
