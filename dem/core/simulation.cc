@@ -141,7 +141,9 @@ double Simulation::critical_time_step() const {
       if (norm2(d) >= (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]))
         return;
       const double kn = series_stiffness(p.stiffness[i], p.stiffness[j]);
-      const double k = std::max(1.0, contact_.shear_normal_ratio) * kn;
+      // The extension stiffens the normal spring only (water elements, Eq. 5.4).
+      const double k_extra = contact_extension_ ? contact_extension_->pair_stiffness(i, j) : 0.0;
+      const double k = std::max(contact_.shear_normal_ratio * kn, kn + k_extra);
       k_sum[i] += k;
       k_sum[j] += k;
     });
@@ -163,11 +165,14 @@ double Simulation::critical_time_step() const {
       continue;
     double k = k_sum[i];
     if (linear) {
-      for (const auto& w : walls_) {
+      for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
+        const Wall& w = walls_[wi];
         const WallContactGeometry geo = w.contact(p.position(i), p.radius[i]);
         if (geo.overlap > 0.0) {
           const double kw = series_stiffness(p.stiffness[i], w.stiffness);
-          k += std::max(1.0, w.shear_normal_ratio) * kw;
+          const double k_extra =
+              contact_extension_ ? contact_extension_->wall_stiffness(wi, i) : 0.0;
+          k += std::max(w.shear_normal_ratio * kw, kw + k_extra);
         }
       }
       k = std::max(k, p.stiffness[i]);
@@ -369,6 +374,7 @@ void Simulation::compute_pair_forces() {
   const double* mass = p.mass.data();
   const double* kp = p.stiffness.data();
   const Domain& domain = domain_;
+  const ContactNormalExtension* extension = contact_extension_;
 
 #pragma omp parallel
   {
@@ -413,12 +419,13 @@ void Simulation::compute_pair_forces() {
           const Vec3 v_rel = vi - vj + cross(ai * wi + aj * wj, nrm);
           ContactEnergy e;
           Vec3 f;
+          const double fn_extra = extension ? extension->pair_force(i, j, sv, overlap) : 0.0;
           if constexpr (L == ContactLaw::linear) {
             // Series stiffness (Eq. 4.9) and dashpots for the restitution.
             const ContactCoefficients c =
                 linear_pair_coefficients(ki, kp[j], mi, mass[j], ratio, sqrt_ratio, zeta, mu);
-            f = spring_dashpot_force<kEnergy>(c, linear_normal_force(c.kn, overlap), nrm, v_rel, dt,
-                                              shear[k], &e);
+            f = spring_dashpot_force<kEnergy>(c, linear_normal_force(c.kn, overlap) + fn_extra, nrm,
+                                              v_rel, dt, shear[k], &e);
             if constexpr (kEnergy)
               e.strain += 0.5 * c.kn * overlap * overlap;
           } else {
@@ -426,8 +433,9 @@ void Simulation::compute_pair_forces() {
             const double r_star = ri * rad[j] / rsum;
             const ContactCoefficients c =
                 hertz_mindlin_coefficients(e_star, g_star, r_star, overlap, zeta, m_eff, mu);
-            f = spring_dashpot_force<kEnergy>(c, hertz_normal_force(e_star, r_star, overlap), nrm,
-                                              v_rel, dt, shear[k], &e);
+            f = spring_dashpot_force<kEnergy>(
+                c, hertz_normal_force(e_star, r_star, overlap) + fn_extra, nrm, v_rel, dt, shear[k],
+                &e);
             if constexpr (kEnergy)
               e.strain += hertz_strain_energy(e_star, r_star, overlap);
           }
@@ -568,12 +576,14 @@ void Simulation::compute_wall_forces() {
         ContactEnergy e;
         Vec3 f;
         double kn;
+        const double fn_extra =
+            contact_extension_ ? contact_extension_->wall_force(w, i, g.overlap) : 0.0;
         if (contact_.law == ContactLaw::linear) {
           kn = series_stiffness(p.stiffness[i], wall.stiffness);  // Eq. 4.9
           const ContactCoefficients c =
               linear_coefficients(kn, wall.shear_normal_ratio, zeta, p.mass[i], wall.friction);
-          f = spring_dashpot_force<kEnergy>(c, linear_normal_force(kn, g.overlap), g.normal, v_rel,
-                                            dt, shear[i], &e);
+          f = spring_dashpot_force<kEnergy>(c, linear_normal_force(kn, g.overlap) + fn_extra,
+                                            g.normal, v_rel, dt, shear[i], &e);
           if constexpr (kEnergy)
             e.strain += 0.5 * kn * g.overlap * g.overlap;
         } else {
@@ -581,8 +591,9 @@ void Simulation::compute_wall_forces() {
           const ContactCoefficients c = hertz_mindlin_coefficients(
               e_star, g_star, r_star, g.overlap, zeta, p.mass[i], wall.friction);
           kn = 1.5 * c.kn;  // tangent stiffness 2 E* a
-          f = spring_dashpot_force<kEnergy>(c, hertz_normal_force(e_star, r_star, g.overlap),
-                                            g.normal, v_rel, dt, shear[i], &e);
+          f = spring_dashpot_force<kEnergy>(
+              c, hertz_normal_force(e_star, r_star, g.overlap) + fn_extra, g.normal, v_rel, dt,
+              shear[i], &e);
           if constexpr (kEnergy)
             e.strain += hertz_strain_energy(e_star, r_star, g.overlap);
         }
@@ -595,7 +606,8 @@ void Simulation::compute_wall_forces() {
         p.tz[i] += tq.z;
         force[t] -= f;
         fn_sum[t] -= dot(f, g.normal);
-        k_sum[t] += kn;
+        // The servo gain follows the whole normal stiffness, the extension's included.
+        k_sum[t] += kn + (contact_extension_ ? contact_extension_->wall_stiffness(w, i) : 0.0);
         ++count[t];
         if constexpr (kEnergy) {
           strain += e.strain;
@@ -895,6 +907,8 @@ void Simulation::for_each_contact(
           fn = hertz_normal_force(e_star, r_star, overlap);
           ks = 8.0 * g_star * std::sqrt(r_star * overlap);
         }
+        if (contact_extension_)
+          fn += contact_extension_->pair_force(i, j, domain_.shift_vector(s), overlap);
         const Vec3 force = -ks * shear - fn * nrm;
         const Vec3 point = p.position(i) + (p.radius[i] - 0.5 * overlap) * nrm;
         f(i, j, point, force);
@@ -926,6 +940,8 @@ void Simulation::for_each_wall_contact(
         fn = hertz_normal_force(e_star, p.radius[i], g.overlap);
         ks = 8.0 * g_star * std::sqrt(p.radius[i] * g.overlap);
       }
+      if (contact_extension_)
+        fn += contact_extension_->wall_force(w, i, g.overlap);
       const Vec3 shear = have_shear ? wall_shear_[w][i] : Vec3{};
       const Vec3 force = -ks * shear - fn * g.normal;
       f(i, p.position(i) + (p.radius[i] - 0.5 * g.overlap) * g.normal, force);

@@ -34,6 +34,27 @@ class ForceCoupling {
   virtual void apply(ParticleSystem& particles, double time, double dt) = 0;
 };
 
+/// A normal force added to the contact law's at every particle-particle and particle-wall contact
+/// in overlap (SDP water elements, thesis Eq. 4.25-4.27 and 5.4: the normal stiffness of a contact
+/// is the solid's plus the water's). The force acts along the contact normal, so it adds no
+/// torque; its stiffness enters critical_time_step() and the wall servo gains. Indices are the
+/// current particle indices. After the extension's stiffness changes, call Simulation::setup()
+/// again so that the time step is checked against the new limit. The energy budget does not
+/// include the extension's strain energy.
+class ContactNormalExtension {
+ public:
+  virtual ~ContactNormalExtension() = default;
+  /// Normal force (N, > 0 repulsive) at the contact of i and j, where j is seen through the
+  /// periodic image shift `shift` (m), at the current overlap (m).
+  virtual double pair_force(std::size_t i, std::size_t j, const Vec3& shift,
+                            double overlap) const = 0;
+  /// Normal stiffness (N/m) the extension adds at that contact.
+  virtual double pair_stiffness(std::size_t i, std::size_t j) const = 0;
+  /// The same at the contact of particle i with wall number `wall`.
+  virtual double wall_force(std::size_t wall, std::size_t i, double overlap) const = 0;
+  virtual double wall_stiffness(std::size_t wall, std::size_t i) const = 0;
+};
+
 struct IntegrationParameters {
   static void declare_parameters(ParameterSchema& schema);
   void parse_parameters(const ParameterValues& values);
@@ -80,6 +101,7 @@ class Simulation {
   NeighborList& neighbors() { return neighbors_; }
   const NeighborList& neighbors() const { return neighbors_; }
   std::vector<Wall>& walls() { return walls_; }
+  const std::vector<Wall>& walls() const { return walls_; }
   BondSet& bonds() { return bonds_; }
   const BondSet& bonds() const { return bonds_; }
 
@@ -87,6 +109,11 @@ class Simulation {
   std::size_t add_particle(const Vec3& position, double radius, double density,
                            std::uint8_t material = 0);
   void add_coupling(ForceCoupling* coupling) { couplings_.push_back(coupling); }
+  /// Sets (or, with nullptr, removes) the contact normal-force extension; not owned.
+  void set_contact_extension(const ContactNormalExtension* extension) {
+    contact_extension_ = extension;
+  }
+  const ContactNormalExtension* contact_extension() const { return contact_extension_; }
 
   void set_threads(int n_threads);
   int threads() const { return n_threads_; }
@@ -95,7 +122,8 @@ class Simulation {
 
   /// Critical time step (s), thesis Eq. 3.21 as PFC: linear law min sqrt(m / k_sum) over
   /// particles, k_sum the stiffness of the contacts, walls and bonds acting now (the particle's
-  /// own k when it touches nothing), and sqrt(I / (kn_bar I_bond)) for bond bending;
+  /// own k when it touches nothing; the normal stiffness of a contact extension added to the
+  /// contact's), and sqrt(I / (kn_bar I_bond)) for bond bending;
   /// Hertz-Mindlin the Rayleigh time step. The automatic time step is recomputed at every
   /// neighbour-list rebuild.
   double critical_time_step() const;
@@ -153,6 +181,7 @@ class Simulation {
   std::vector<Wall> walls_;
   std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per particle
   std::vector<ForceCoupling*> couplings_;
+  const ContactNormalExtension* contact_extension_ = nullptr;
 
   int n_threads_ = 1;
   double dt_ = 0.0;

@@ -1,0 +1,87 @@
+#pragma once
+// Oedometer consolidation with water elements (thesis 4.3.3.1, Tables 4.4-4.5): a simple cubic
+// ("loose") packing between fixed lateral walls, loaded through the top wall, drained at the
+// top and closed at the bottom. The dissipation is driven by prescribed targets, the thesis's
+// analytic-driven verification: at each time the pore pressure of every layer is set to the
+// layer mean of the Terzaghi series (Eq. 4.63) by reducing the water stiffness of its particles
+// (Eq. 4.46), the top wall keeps the total stress, and the DEM answers with the layer pore
+// pressures it carries (Eq. 5.2) and the settlement of the top wall, compared with Eq. 4.63 and
+// Eq. 4.65-4.67.
+//
+// In a simple cubic lattice under one-dimensional compression only the vertical contacts carry
+// force, so the pore pressure is read as the vertical water stress u_(m)zz (Eq. 5.2 along z); the
+// mean of Eq. 5.1 would be a third of it. The water stiffness is calibrated on that component.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dem/core/parameters.h"
+
+namespace sandbridge::dem::sdp {
+
+struct OedometerParameters {
+  static void declare_parameters(ParameterSchema& schema);
+  void parse_parameters(const ParameterValues& values);
+
+  int nx = 25, ny = 25;  ///< spheres across (Table 4.4: 75 mm / 3 mm)
+  int n_layers = 5;      ///< spheres in height, one drainage layer each (Fig. 4.26)
+  double radius = 1.5e-3;
+  double density = 2650.0;
+  double particle_stiffness = 1.4e5;  ///< N/m, Table 4.4
+  double wall_stiffness = 7.0e5;      ///< N/m, 5 x particle (Table 4.4)
+  double friction = 0.5;
+  double water_compressibility = 4.6e-10;  ///< 1/Pa
+  double seating_stress = 1.0e4;           ///< Pa, isotropic seating load
+  double load_increment = 1.0e5;           ///< Pa, vertical, undrained
+  double conductivity = 1.0e-10;           ///< m/s, Table 4.5
+  double water_unit_weight = 9810.0;       ///< N/m^3
+  std::vector<double> time_factors{0.005, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5};
+  /// "direct": beta = target in Eq. 4.46 for every particle of a layer (the thesis's loose
+  /// packing); "iterated": beta of each layer corrected until the layer's DEM pressure meets its
+  /// target within the tolerance of Eq. 4.49 (the contacts between two layers mix their betas).
+  std::string dissipation = "iterated";
+  double target_tolerance = 0.005;  ///< Eq. 4.49
+  int max_target_iterations = 40;
+  double stress_tolerance = 1.0e-3;
+  double unbalanced_force_tolerance = 1.0e-4;
+  long max_steps = 400000;
+};
+
+struct OedometerState {
+  double time_factor = 0.0;                  ///< T_v
+  double time = 0.0;                         ///< s, from T_v = c_v t / d^2
+  std::vector<double> layer_pressure_ratio;  ///< DEM u_layer / u_layer(0), bottom layer first
+  std::vector<double> layer_target;          ///< Eq. 4.63 layer mean, bottom layer first
+  double settlement = 0.0;                   ///< m, top wall since dissipation began
+  double settlement_exact = 0.0;             ///< m, Eq. 4.65-4.67
+  long steps = 0;
+  int iterations = 0;  ///< DEM equilibria to meet the targets
+  bool converged = false;
+};
+
+struct OedometerResult {
+  std::size_t n_particles = 0;
+  double seated_porosity = 0.0;
+  double height = 0.0;                       ///< m, at the start of dissipation (drainage path)
+  double volume_compressibility = 0.0;       ///< m_v (1/Pa), Eq. 4.60, drained increment
+  double skempton_b = 0.0;                   ///< 1 / (1 + n0 C_w / m_v)
+  double initial_pore_pressure = 0.0;        ///< u_i of the DEM after undrained loading (Pa)
+  double initial_pore_pressure_exact = 0.0;  ///< B dsigma (Pa)
+  double consolidation_coefficient = 0.0;    ///< c_v (m^2/s), Eq. 4.64
+  double final_settlement = 0.0;             ///< m_v u_i H (m), Eq. 4.65
+  double calibrated_modulus = 0.0;           ///< E_w (Pa)
+  std::vector<OedometerState> states;
+  std::vector<double> initial_layer_pressure;  ///< u_layer(0) after undrained loading (Pa)
+  /// Largest |u_layer/u_layer(0) - target| over layers and times (each layer's pressure over its
+  /// own initial pressure, as the thesis's Fig. 4.28 and 4.33), and |s - s_exact| / final
+  /// settlement.
+  double pressure_error = 0.0;
+  double settlement_error = 0.0;
+  bool converged = true;
+};
+
+OedometerResult run_oedometer(const OedometerParameters& parameters,
+                              const std::function<void(const std::string&, double)>& progress = {});
+
+}  // namespace sandbridge::dem::sdp

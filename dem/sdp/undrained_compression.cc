@@ -1,0 +1,224 @@
+#include "dem/sdp/undrained_compression.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "dem/core/simulation.h"
+#include "dem/packing/box_sample.h"
+#include "dem/sdp/cubic_lattice.h"
+#include "dem/sdp/sample_volume.h"
+#include "dem/sdp/water_element.h"
+#include "dem/sdp/water_elements.h"
+
+namespace sandbridge::dem::sdp {
+
+void UndrainedCompressionParameters::declare_parameters(ParameterSchema& s) {
+  s.enter_subsection("Undrained compression");
+  s.declare_selection("packing", "regular", {"regular", "irregular"},
+                      "regular: simple cubic lattice of equal spheres (Table 4.1); irregular: "
+                      "random spheres compacted by servo walls (Table 4.2).");
+  s.declare_integer("lattice size", 8, 1, 1000,
+                    "Regular packing: spheres along each side of the cube.");
+  s.declare_integer("number of particles", 600, 1, 100000000,
+                    "Irregular packing: spheres placed in the box.");
+  s.declare_real("box size", 9.0e-3, 1e-6, 100.0, "m",
+                 "Irregular packing: side of the box the spheres are placed in.");
+  s.declare_integer("seed", 1, 0, 2147483647, "Irregular packing: seed of the placement.");
+  s.declare_real("radius", 0.5e-3, 1e-9, 1.0, "m", "Sphere radius (Table 4.1: 0.5 mm).");
+  s.declare_real("density", 2650.0, 1.0, 1e5, "kg/m^3", "Grain density.");
+  s.declare_real("particle stiffness", 1.4e7, 1.0, 1e15, "N/m",
+                 "Normal stiffness k_s = 4 R E_c of one sphere (Table 4.1).");
+  s.declare_real("wall stiffness", 7.0e7, 0.0, 1e15, "N/m",
+                 "Wall normal stiffness, in series with the sphere's (Eq. 4.9); 0 is rigid.");
+  s.declare_real("friction", 0.5, 0.0, 10.0, "1", "Particle friction during the test.");
+  s.declare_real("preparation friction", 0.0, 0.0, 10.0, "1",
+                 "Irregular packing: particle friction while the sample is compacted to the "
+                 "seating stress (0 gives a dense sample).");
+  s.declare_real("water compressibility", 4.6e-10, 0.0, 1e-3, "1/Pa",
+                 "Compressibility C_w of the pore water (Table 4.1), > 0.");
+  s.declare_real("seating stress", 0.0, 0.0, 1e10, "Pa",
+                 "Isotropic stress of the seated sample, where undrained loading starts.");
+  s.declare_real("calibration stress", 1.0e6, 0.0, 1e10, "Pa",
+                 "End of the drained increment that gives C_s and the water stiffness.");
+  s.declare_real("load increment", 1.0e6, 0.0, 1e10, "Pa", "Total stress step, undrained.");
+  s.declare_real("maximum stress", 5.0e6, 0.0, 1e10, "Pa", "Largest total stress, undrained.");
+  s.declare_bool("incremental update", true,
+                 "Update the water stiffness between load steps from the pore pressure the void "
+                 "change implies (Eq. 4.53-4.55).");
+  s.declare_real("stress tolerance", 1.0e-3, 0.0, 1.0, "1",
+                 "Relative distance of every wall stress from its target at equilibrium.");
+  s.declare_real("unbalanced force tolerance", 1.0e-3, 0.0, 1.0, "1",
+                 "Mean unbalanced force over mean contact force at equilibrium.");
+  s.declare_integer("max steps", 400000, 1, 1000000000, "DEM steps allowed per stage.");
+  s.leave_subsection();
+}
+
+void UndrainedCompressionParameters::parse_parameters(const ParameterValues& given) {
+  ParameterValues v = given;
+  v.enter_subsection("Undrained compression");
+  packing = v.get_text("packing");
+  lattice_size = static_cast<int>(v.get_integer("lattice size"));
+  n_particles = v.get_integer("number of particles");
+  box_size = v.get_real("box size");
+  seed = static_cast<std::uint64_t>(v.get_integer("seed"));
+  radius = v.get_real("radius");
+  density = v.get_real("density");
+  particle_stiffness = v.get_real("particle stiffness");
+  wall_stiffness = v.get_real("wall stiffness");
+  friction = v.get_real("friction");
+  preparation_friction = v.get_real("preparation friction");
+  water_compressibility = v.get_real("water compressibility");
+  seating_stress = v.get_real("seating stress");
+  calibration_stress = v.get_real("calibration stress");
+  load_increment = v.get_real("load increment");
+  maximum_stress = v.get_real("maximum stress");
+  incremental_update = v.get_bool("incremental update");
+  stress_tolerance = v.get_real("stress tolerance");
+  unbalanced_force_tolerance = v.get_real("unbalanced force tolerance");
+  max_steps = v.get_integer("max steps");
+  if (!(water_compressibility > 0.0))
+    throw InputError(v.full_path("water compressibility"), format_number(water_compressibility),
+                     "a compressibility > 0 (water at 20 C: 4.5e-10 1/Pa)");
+  if (!(calibration_stress > seating_stress))
+    throw InputError(v.full_path("calibration stress"), format_number(calibration_stress),
+                     "above the seating stress " + format_number(seating_stress) + " Pa");
+  if (!(load_increment > 0.0))
+    throw InputError(v.full_path("load increment"), format_number(load_increment), "> 0 Pa");
+  if (!(maximum_stress >= calibration_stress))
+    throw InputError(
+        v.full_path("maximum stress"), format_number(maximum_stress),
+        "at least the calibration stress " + format_number(calibration_stress) + " Pa");
+  if (packing == "irregular" && !(2.0 * radius < box_size))
+    throw InputError(v.full_path("box size"), format_number(box_size),
+                     "larger than a sphere diameter " + format_number(2.0 * radius) + " m");
+  v.leave_subsection();
+}
+
+namespace {
+
+double mean_wall_stress(const Simulation& sim, std::size_t first) {
+  double s = 0.0;
+  for (std::size_t k = 0; k < 6; ++k)
+    s += sim.walls()[first + k].stress();
+  return s / 6.0;
+}
+
+}  // namespace
+
+UndrainedCompressionResult run_undrained_compression(
+    const UndrainedCompressionParameters& q,
+    const std::function<void(const std::string&, double)>& progress) {
+  const auto report = [&](const std::string& stage, double fraction) {
+    if (progress)
+      progress(stage, fraction);
+  };
+  Simulation sim;
+  sim.contact().law = ContactLaw::linear;
+  sim.contact().law_name = "linear";
+  sim.contact().contact_modulus = q.particle_stiffness / (4.0 * q.radius);  // Eq. 4.31
+  sim.contact().friction = q.packing == "irregular" ? q.preparation_friction : q.friction;
+  std::size_t first = 0;
+  if (q.packing == "regular") {
+    CubicLattice lattice;
+    lattice.nx = lattice.ny = lattice.nz = q.lattice_size;
+    lattice.radius = q.radius;
+    lattice.density = q.density;
+    first = add_cubic_lattice_in_box(sim, lattice, q.wall_stiffness, 0.0);
+  } else {
+    BoxSampleRequest request;
+    request.upper = {q.box_size, q.box_size, q.box_size};
+    request.n_particles = static_cast<std::size_t>(q.n_particles);
+    request.radius_min = request.radius_max = q.radius;
+    request.density = q.density;
+    request.seed = q.seed;
+    add_random_spheres_in_box(sim, request);
+    first = add_box_walls(sim, request.lower, request.upper, q.wall_stiffness, 0.0);
+  }
+  sim.setup();
+  UndrainedCompressionResult result;
+  result.n_particles = sim.particles().size();
+  const auto equilibrate = [&](double stress, double stress_tolerance, double force_tolerance) {
+    const ConsolidationResult r = consolidate_box(sim, first, {stress, stress, stress},
+                                                  stress_tolerance, force_tolerance, q.max_steps);
+    result.converged = result.converged && r.converged;
+    return r;
+  };
+
+  // 1. Seating (solid only), to the thesis's 1 % unbalanced-force criterion; the stages that are
+  // measured go to the tighter tolerances.
+  if (q.seating_stress > 0.0)
+    equilibrate(q.seating_stress, std::max(0.01, q.stress_tolerance),
+                std::max(0.01, q.unbalanced_force_tolerance));
+  sim.contact().friction = q.friction;
+  report("seated", 0.1);
+  WaterElements water(sim);
+  water.begin_undrained(0.0);  // reference: the seated sample
+  const SampleVolumes seated = box_sample_volumes(sim, first);
+  const double seated_stress = q.seating_stress > 0.0 ? mean_wall_stress(sim, first) : 0.0;
+  result.seated_porosity = seated.porosity();
+  const Simulation seated_state = sim;
+
+  // 2. Drained increment: C_s (Eq. 4.50-4.51) and the water stiffness (Eq. 4.30).
+  result.time_step_solid = sim.time_step();
+  equilibrate(q.calibration_stress, q.stress_tolerance, q.unbalanced_force_tolerance);
+  const SampleVolumes drained = box_sample_volumes(sim, first);
+  const double strain = (seated.total - drained.total) / seated.total;
+  result.skeleton_compressibility =
+      skeleton_compressibility(strain, mean_wall_stress(sim, first) - seated_stress);
+  result.skempton_b =
+      skempton_b(result.seated_porosity, q.water_compressibility, result.skeleton_compressibility);
+  result.calibration_pressure =
+      pore_pressure_from_volumes(seated, drained, q.water_compressibility).linear;
+  result.calibrated_modulus = calibrate_virtual_modulus(
+      water, result.calibration_pressure, drained.porosity(), {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0});
+  report("drained increment", 0.2);
+
+  // 3. Back to the seated sample, water on, undrained steps.
+  sim = seated_state;
+  sim.set_contact_extension(&water);
+  water.begin_undrained(result.calibrated_modulus);
+  result.time_step_water = sim.time_step();
+  // The first undrained step goes to the calibration stress, the next ones up by the load
+  // increment to the largest stress (thesis: 0.1 to 1 MPa, then 1 MPa steps to 5 MPa).
+  std::vector<double> targets{q.calibration_stress};
+  while (targets.back() + q.load_increment <= q.maximum_stress * (1.0 + 1e-12))
+    targets.push_back(targets.back() + q.load_increment);
+  const int n_steps = static_cast<int>(targets.size());
+  for (int k = 1; k <= n_steps; ++k) {
+    UndrainedStep step;
+    step.virtual_modulus = water.virtual_modulus();
+    const ConsolidationResult r = equilibrate(targets[static_cast<std::size_t>(k - 1)],
+                                              q.stress_tolerance, q.unbalanced_force_tolerance);
+    step.steps = r.steps;
+    step.converged = r.converged;
+    const SampleVolumes now = box_sample_volumes(sim, first);
+    step.total_stress = mean_wall_stress(sim, first) - seated_stress;
+    step.volumetric_strain = (seated.total - now.total) / seated.total;
+    const SampleStresses s =
+        average_stresses(measure_particle_stresses(sim, water, now.porosity()));
+    step.pore_pressure = s.pore_pressure;
+    step.effective_stress =
+        (s.effective_stress[0] + s.effective_stress[1] + s.effective_stress[2]) / 3.0;
+    const VoidChangePressure u = pore_pressure_from_volumes(seated, now, q.water_compressibility);
+    step.void_pressure = u.linear;
+    step.void_pressure_exact = u.exact;
+    step.skempton = result.skempton_b * step.total_stress;  // Eq. 4.52
+    step.strain_closed_form =
+        step.volumetric_strain / (result.seated_porosity * q.water_compressibility);
+    result.error_against_stress = std::max(
+        result.error_against_stress, std::abs(step.pore_pressure - step.skempton) / step.skempton);
+    result.error_against_strain =
+        std::max(result.error_against_strain,
+                 std::abs(step.pore_pressure - step.strain_closed_form) / step.strain_closed_form);
+    result.steps.push_back(step);
+    // Eq. 4.53-4.55: the next increment's water stiffness follows the pressure difference
+    // dU' between the void change and the water elements; the pressure is linear in K_w on the
+    // same contacts, so K_w + dK_w = K_w u_void / u_water.
+    if (q.incremental_update && k < n_steps && step.pore_pressure > 0.0)
+      water.set_virtual_modulus(water.virtual_modulus() * step.void_pressure / step.pore_pressure);
+    report("undrained step " + std::to_string(k), 0.2 + 0.8 * k / static_cast<double>(n_steps));
+  }
+  return result;
+}
+
+}  // namespace sandbridge::dem::sdp

@@ -1,0 +1,87 @@
+#pragma once
+// Isotropic undrained compression of a box sample with water elements (thesis 4.3.1, Table 4.1,
+// regular packing; 4.3.2.1, Table 4.2, irregular packing), verified against Skempton's B.
+//
+// 1. The sample is seated at the seating stress (servo walls, solid only).
+// 2. A drained increment to the calibration stress gives the skeleton compressibility C_s
+//    (Eq. 4.50-4.51) and the pore pressure its void change would make in a closed sample
+//    (Eq. 4.58-4.59); the water stiffness that carries it is found (Eq. 4.30, 4.33-4.34).
+// 3. The sample goes back to its seated state, the water elements are switched on, and the
+//    total stress rises in steps, first to the calibration stress, then by the load increment
+//    to the largest stress. After each step the water stiffness is
+//    updated from the pore pressure the void change implies (Eq. 4.53-4.55).
+// Each step records the water-element pore pressure (Eq. 5.5), the void-change pressure (linear
+// Eq. 4.58 and exact K_f ln(V_p0/V_p)), and the closed forms u = B dsigma (Eq. 4.52) and
+// u = eps_v / (n0 C_w) (Eq. 4.2 with incompressible grains).
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "dem/core/parameters.h"
+
+namespace sandbridge::dem::sdp {
+
+struct UndrainedCompressionParameters {
+  static void declare_parameters(ParameterSchema& schema);
+  void parse_parameters(const ParameterValues& values);
+
+  std::string packing = "regular";  ///< "regular" (simple cubic) or "irregular" (random)
+  int lattice_size = 8;             ///< regular: spheres along each side
+  long n_particles = 600;           ///< irregular: spheres in the box
+  double box_size = 9.0e-3;         ///< irregular: side of the initial box (m)
+  std::uint64_t seed = 1;
+  double radius = 0.5e-3;                  ///< m
+  double density = 2650.0;                 ///< kg/m^3
+  double particle_stiffness = 1.4e7;       ///< k_s of a sphere (N/m), Table 4.1
+  double wall_stiffness = 7.0e7;           ///< N/m
+  double friction = 0.5;                   ///< during the test
+  double preparation_friction = 0.0;       ///< irregular: while the sample is compacted
+  double water_compressibility = 4.6e-10;  ///< C_w (1/Pa)
+  double seating_stress = 0.0;             ///< Pa
+  double calibration_stress = 1.0e6;       ///< Pa, end of the drained increment
+  double load_increment = 1.0e6;           ///< Pa, undrained steps after the first
+  double maximum_stress = 5.0e6;           ///< Pa
+  bool incremental_update = true;          ///< Eq. 4.53-4.55 between steps
+  double stress_tolerance = 1.0e-3;        ///< relative, at equilibrium
+  double unbalanced_force_tolerance = 1.0e-3;
+  long max_steps = 400000;  ///< per stage
+};
+
+struct UndrainedStep {
+  double total_stress = 0.0;         ///< mean wall stress increment since seating (Pa)
+  double volumetric_strain = 0.0;    ///< box volume decrease / seated volume
+  double pore_pressure = 0.0;        ///< water elements, Eq. 5.5 (Pa)
+  double void_pressure = 0.0;        ///< Eq. 4.58-4.59 (Pa)
+  double void_pressure_exact = 0.0;  ///< K_f ln(V_p0 / V_p) (Pa)
+  double skempton = 0.0;             ///< B dsigma, Eq. 4.52 (Pa)
+  double strain_closed_form = 0.0;   ///< eps_v / (n0 C_w) (Pa)
+  double virtual_modulus = 0.0;      ///< E_w during the step (Pa)
+  double effective_stress = 0.0;     ///< mean of Eq. 5.6 (Pa)
+  long steps = 0;
+  bool converged = false;
+};
+
+struct UndrainedCompressionResult {
+  std::size_t n_particles = 0;
+  double time_step_solid = 0.0;           ///< s, during the drained increment
+  double time_step_water = 0.0;           ///< s, with the water elements on
+  double seated_porosity = 0.0;           ///< n0 (Eq. 4.68-4.74)
+  double skeleton_compressibility = 0.0;  ///< C_s (1/Pa), Eq. 4.50
+  double skempton_b = 0.0;                ///< Eq. 4.52
+  double calibration_pressure = 0.0;      ///< Pa, pore pressure of the drained void change
+  double calibrated_modulus = 0.0;        ///< E_w (Pa)
+  std::vector<UndrainedStep> steps;
+  /// Largest |u - B dsigma| / (B dsigma) and |u - eps_v/(n0 C_w)| / (eps_v/(n0 C_w)).
+  double error_against_stress = 0.0;
+  double error_against_strain = 0.0;
+  bool converged = true;  ///< every stage reached equilibrium
+};
+
+/// Runs the test; `progress(stage, fraction)` is told after each stage when given.
+UndrainedCompressionResult run_undrained_compression(
+    const UndrainedCompressionParameters& parameters,
+    const std::function<void(const std::string&, double)>& progress = {});
+
+}  // namespace sandbridge::dem::sdp

@@ -1,0 +1,281 @@
+// Water elements inside the DEM engine: the combined contact force, the critical time step with
+// the water stiffness, and the undrained and consolidation tests of thesis chapter 4 against
+// their closed forms (Skempton B, Eq. 4.52; Terzaghi, Eq. 4.63-4.67).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "dem/contact/kernels.h"
+#include "dem/core/simulation.h"
+#include "dem/sdp/oedometer.h"
+#include "dem/sdp/terzaghi.h"
+#include "dem/sdp/undrained_compression.h"
+#include "dem/sdp/water_elements.h"
+
+using namespace sandbridge::dem;
+using namespace sandbridge::dem::sdp;
+
+namespace {
+
+constexpr double kRadius = 0.5e-3, kDensity = 2650.0, kSolid = 1.4e7;  // Table 4.1
+
+double sphere_mass() {
+  return kDensity * 4.0 / 3.0 * M_PI * std::pow(kRadius, 3);
+}
+
+/// A sphere between two rigid planes normal to z, pressed into both by `overlap`.
+void sphere_between_rigid_walls(Simulation& sim, double overlap) {
+  sim.contact().contact_modulus = kSolid / (4.0 * kRadius);
+  sim.integration().local_damping = 0.0;
+  sim.add_particle({0, 0, kRadius - overlap}, kRadius, kDensity);
+  Wall bottom = Wall::plane({0, 0, 0}, {0, 0, 1}, 1.0), top = bottom;
+  top = Wall::plane({0, 0, 2 * kRadius - 2 * overlap}, {0, 0, -1}, 1.0);
+  bottom.stiffness = top.stiffness = 0.0;  // rigid: the contact stiffness is the sphere's
+  sim.walls().push_back(bottom);
+  sim.walls().push_back(top);
+}
+
+}  // namespace
+
+TEST(WaterCoupling, WaterForceActsOnTheOverlapIncrementSinceTheReference) {
+  Simulation sim;
+  sim.contact().contact_modulus = kSolid / (4.0 * kRadius);
+  const double delta0 = 1e-6;
+  sim.add_particle({0, 0, 0}, kRadius, kDensity);
+  sim.add_particle({2 * kRadius - delta0, 0, 0}, kRadius, kDensity);
+  sim.add_particle({0, 2 * kRadius + 1e-6, 0}, kRadius, kDensity);  // not touching yet
+  sim.setup();
+  WaterElements water(sim);
+  const double modulus = 2.0e10;
+  water.begin_undrained(modulus);
+  const double kw = 4 * kRadius * modulus;  // Eq. 4.34
+  EXPECT_DOUBLE_EQ(water.particle_stiffness(0), kw);
+  EXPECT_DOUBLE_EQ(water.pair_stiffness(0, 1), 0.5 * kw);  // Eq. 4.27
+  EXPECT_NEAR(water.reference_overlap(0, 1, {}), delta0, 1e-15);
+  // No water force at the reference; K_w(c) times the increment beyond it.
+  EXPECT_NEAR(water.pair_force(0, 1, {}, delta0), 0.0, 1e-9);
+  EXPECT_NEAR(water.pair_force(0, 1, {}, 3 * delta0), 0.5 * kw * 2 * delta0, 1e-9);
+  // A contact that forms after the reference carries water force from its first touch.
+  EXPECT_DOUBLE_EQ(water.reference_overlap(0, 2, {}), 0.0);
+  EXPECT_NEAR(water.pair_force(0, 2, {}, delta0), 0.5 * kw * delta0, 1e-9);
+  // The engine's contact force is the solid part plus the water part (Eq. 5.4).
+  sim.particles().set_position(1, {2 * kRadius - 3 * delta0, 0, 0});
+  sim.invalidate_neighbors();
+  double normal = 0.0;
+  sim.for_each_contact([&](std::size_t i, std::size_t j, const Vec3&, const Vec3& f) {
+    if (i + j == 1)
+      normal = std::abs(f.x);
+  });
+  EXPECT_NEAR(normal, 0.5 * kSolid * 3 * delta0 + 0.5 * kw * 2 * delta0, 1e-9 * normal);
+}
+
+TEST(WaterCoupling, CriticalTimeStepIncludesTheWaterStiffness) {
+  // By hand: one sphere on one rigid wall has k_sum = k_s + k_w (series with a rigid wall is the
+  // sphere's own stiffness, Eq. 4.9 and 4.27), so dt_crit = sqrt(m / (k_s + k_w)).
+  Simulation sim;
+  sim.contact().contact_modulus = kSolid / (4.0 * kRadius);
+  sim.add_particle({0, 0, kRadius - 1e-7}, kRadius, kDensity);
+  Wall floor = Wall::plane({0, 0, 0}, {0, 0, 1}, 1.0);
+  floor.stiffness = 0.0;
+  sim.walls().push_back(floor);
+  sim.setup();
+  const double m = sphere_mass();
+  EXPECT_NEAR(sim.critical_time_step(), std::sqrt(m / kSolid), 1e-12 * std::sqrt(m / kSolid));
+  WaterElements water(sim);
+  const double kw = 3.0 * kSolid;
+  water.begin_undrained(kw / (4.0 * kRadius));
+  EXPECT_NEAR(sim.critical_time_step(), std::sqrt(m / (kSolid + kw)),
+              1e-12 * std::sqrt(m / (kSolid + kw)));
+
+  // Two spheres in contact: each sees the series stiffnesses (k_s + k_w) / 2.
+  Simulation pair;
+  pair.contact().contact_modulus = kSolid / (4.0 * kRadius);
+  pair.add_particle({0, 0, 0}, kRadius, kDensity);
+  pair.add_particle({2 * kRadius - 1e-7, 0, 0}, kRadius, kDensity);
+  pair.setup();
+  WaterElements pair_water(pair);
+  pair_water.begin_undrained(kw / (4.0 * kRadius));
+  EXPECT_NEAR(pair.critical_time_step(), std::sqrt(2 * m / (kSolid + kw)),
+              1e-12 * std::sqrt(2 * m / (kSolid + kw)));
+}
+
+TEST(WaterCoupling, RefusesATimeStepAboveTheReducedLimitAndNamesIt) {
+  Simulation sim;
+  sphere_between_rigid_walls(sim, 1e-6);
+  const double m = sphere_mass();
+  const double kw = 8.0 * kSolid;
+  const double solid_limit = std::sqrt(m / (2 * kSolid));
+  const double water_limit = std::sqrt(m / (2 * (kSolid + kw)));
+  sim.integration().time_step = 0.9 * solid_limit;  // fine for the dry sphere
+  sim.setup();
+  EXPECT_DOUBLE_EQ(sim.time_step(), 0.9 * solid_limit);
+  WaterElements water(sim);
+  try {
+    water.begin_undrained(kw / (4.0 * kRadius));
+    FAIL() << "a time step of 0.9 x the dry limit (" << 0.9 * solid_limit / water_limit
+           << " x the wet limit) was accepted";
+  } catch (const InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("Integration/time step"), std::string::npos) << what;
+    EXPECT_NE(what.find(format_number(water_limit)), std::string::npos)
+        << what << " does not name the limit " << format_number(water_limit);
+  }
+}
+
+TEST(WaterCoupling, RunJustBelowTheReducedLimitStaysBounded) {
+  // Undamped sphere between two rigid walls, both contacts closed: a harmonic oscillator of
+  // stiffness 2 (k_s + k_w). Just below the engine's limit (omega dt = 0.99) the central-
+  // difference solution x_n = A sin(theta n), cos(theta) = 1 - (omega dt)^2 / 2, keeps its
+  // amplitude A = v / omega / sqrt(1 - (omega dt / 2)^2) forever: never above it, and sampled
+  // close to it in the first and in the last 50 periods.
+  const double overlap = 2e-6, kw = 8.0 * kSolid;
+  const double m = sphere_mass();
+  const double omega = std::sqrt(2 * (kSolid + kw) / m);
+  Simulation probe;
+  sphere_between_rigid_walls(probe, overlap);
+  probe.setup();
+  WaterElements probe_water(probe);
+  probe_water.begin_undrained(kw / (4.0 * kRadius));
+  const double limit = probe.critical_time_step();
+  EXPECT_NEAR(limit * omega, 1.0, 1e-12);
+
+  Simulation sim;
+  sphere_between_rigid_walls(sim, overlap);
+  sim.integration().time_step = 0.99 * limit;
+  const double v = 0.2 * overlap * omega;  // amplitude a fifth of the overlap: contacts stay
+  sim.particles().set_velocity(0, {0, 0, v});
+  sim.setup();
+  WaterElements water(sim);
+  water.begin_undrained(kw / (4.0 * kRadius));
+  ASSERT_DOUBLE_EQ(sim.time_step(), 0.99 * limit);
+  const double x0 = kRadius - overlap;
+  const double wdt = omega * sim.time_step();
+  const double amplitude = v / omega / std::sqrt(1.0 - 0.25 * wdt * wdt);
+  const long per_period = static_cast<long>(2 * M_PI / wdt) + 1;
+  double first_max = 0.0, last_max = 0.0;
+  const long periods = 2000, window = 50;
+  for (long s = 0; s < periods * per_period; ++s) {
+    sim.step();
+    const double a = std::abs(sim.particles().z[0] - x0);
+    ASSERT_LT(a, (1.0 + 1e-6) * amplitude) << "step " << s;
+    if (s < window * per_period)
+      first_max = std::max(first_max, a);
+    if (s >= (periods - window) * per_period)
+      last_max = std::max(last_max, a);
+  }
+  EXPECT_GT(first_max, 0.99 * amplitude);
+  EXPECT_GT(last_max, 0.99 * amplitude);
+}
+
+TEST(WaterCoupling, DissipationTargetOutsideZeroOneIsRejected) {
+  Simulation sim;
+  sphere_between_rigid_walls(sim, 1e-6);
+  sim.setup();
+  WaterElements water(sim);
+  water.begin_undrained(1e9);
+  water.begin_dissipation();
+  EXPECT_THROW(water.set_dissipation({1.2}), InputError);
+  EXPECT_THROW(water.set_dissipation({-0.1}), InputError);
+  water.set_dissipation({0.5});
+  EXPECT_LT(water.particle_stiffness(0), 0.5 * 4 * kRadius * 1e9);  // Eq. 4.46 < beta K_w0
+}
+
+TEST(WaterCoupling, UndrainedParametersRejectNonPositiveCompressibility) {
+  ParameterSchema schema;
+  UndrainedCompressionParameters::declare_parameters(schema);
+  ParameterValues values = default_values(schema);
+  values.set("Undrained compression/water compressibility", "0");
+  UndrainedCompressionParameters q;
+  try {
+    q.parse_parameters(values);
+    FAIL() << "C_w = 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("water compressibility"), std::string::npos);
+  }
+  ParameterSchema oedometer_schema;
+  OedometerParameters::declare_parameters(oedometer_schema);
+  ParameterValues oedometer_values = default_values(oedometer_schema);
+  oedometer_values.set("Oedometer/time factors", "0.1, 0.05");
+  OedometerParameters o;
+  EXPECT_THROW(o.parse_parameters(oedometer_values), InputError);
+}
+
+TEST(Terzaghi, SeriesAgainstItsLimits) {
+  // At T_v = 0 every layer is at the initial pressure, the pressure vanishes at the drained face,
+  // and the layer means of the whole depth average to 1 - U (Eq. 4.63, 4.67).
+  EXPECT_NEAR(terzaghi_layer_pressure_ratio(0.0, 0.2, 0.0), 1.0, 1e-4);
+  EXPECT_NEAR(terzaghi_pressure_ratio(0.0, 0.3), 0.0, 1e-15);
+  for (double t : {0.01, 0.1, 0.5, 1.0}) {
+    double mean = 0.0;
+    for (int l = 0; l < 5; ++l)
+      mean += 0.2 * terzaghi_layer_pressure_ratio(0.2 * l, 0.2 * (l + 1), t);
+    EXPECT_NEAR(mean, 1.0 - terzaghi_average_consolidation(t), 1e-10) << t;
+  }
+  // Craig's table: U = 0.5 at T_v = 0.197, U = 0.9 at T_v = 0.848.
+  EXPECT_NEAR(terzaghi_average_consolidation(0.197), 0.5, 1e-3);
+  EXPECT_NEAR(terzaghi_average_consolidation(0.848), 0.9, 1e-3);
+}
+
+TEST(UndrainedCompression, RegularPackingFollowsSkemptonB) {
+  // Table 4.1 at 6 x 6 x 6 spheres (the case file runs 20 x 20 x 20), 0 to 5 MPa.
+  UndrainedCompressionParameters q;
+  q.packing = "regular";
+  q.lattice_size = 6;
+  const UndrainedCompressionResult r = run_undrained_compression(q);
+  ASSERT_TRUE(r.converged);
+  ASSERT_EQ(r.steps.size(), 5u);
+  EXPECT_NEAR(r.seated_porosity, 1.0 - M_PI / 6.0, 1e-12);
+  EXPECT_LT(r.time_step_water, r.time_step_solid);
+  EXPECT_LT(r.error_against_stress, 0.02) << "B = " << r.skempton_b;
+  EXPECT_LT(r.error_against_strain, 0.02);
+  for (const UndrainedStep& s : r.steps)
+    EXPECT_NEAR(s.void_pressure, s.void_pressure_exact, 1e-3 * s.void_pressure_exact);
+}
+
+TEST(Oedometer, PrescribedTerzaghiTargetsGiveTheLayerPressuresAndSettlement) {
+  // Tables 4.4-4.5 with 3 x 3 x 5 spheres (the case file runs 25 x 25 x 5): one sphere per
+  // drainage layer. The settlement is checked at every time. The layer pressures are checked
+  // once the drained boundary layer of the Terzaghi profile (about 2 sqrt(T_v) d deep) spans two
+  // spheres, T_v >= 0.05: a layer one sphere thick cannot carry a sharper profile, because the
+  // contact between two layers mixes their water stiffnesses (observed up to 0.17 before).
+  OedometerParameters q;
+  q.nx = q.ny = 3;
+  const OedometerResult r = run_oedometer(q);
+  ASSERT_TRUE(r.converged);
+  ASSERT_EQ(r.states.size(), q.time_factors.size() + 1);
+  // Undrained loading against B = 1 / (1 + n0 C_w / m_v).
+  EXPECT_NEAR(r.initial_pore_pressure, r.initial_pore_pressure_exact,
+              0.10 * r.initial_pore_pressure_exact);
+  double pressure_error = 0.0;
+  for (const OedometerState& s : r.states)
+    if (s.time_factor >= 0.05)
+      for (std::size_t l = 0; l < s.layer_target.size(); ++l)
+        pressure_error =
+            std::max(pressure_error, std::abs(s.layer_pressure_ratio[l] - s.layer_target[l]));
+  EXPECT_LT(pressure_error, 0.10);
+  EXPECT_LT(r.settlement_error, 0.10);
+}
+
+TEST(UndrainedCompression, IrregularPackingFollowsSkemptonB) {
+  // Table 4.2 with 250 spheres in an 8 mm box (the case file runs 4000), compacted without
+  // friction to 0.1 MPa, then 0.1 -> 1 -> 2 ... 5 MPa undrained with friction 0.5.
+  UndrainedCompressionParameters q;
+  q.packing = "irregular";
+  q.n_particles = 250;
+  q.box_size = 8.0e-3;
+  q.seating_stress = 1.0e5;
+  const UndrainedCompressionResult r = run_undrained_compression(q);
+  ASSERT_TRUE(r.converged);
+  ASSERT_EQ(r.steps.size(), 5u);
+  EXPECT_LT(r.error_against_stress, 0.05) << "B = " << r.skempton_b;
+  // Against the volumetric strain from the second step on, once Eq. 4.53-4.55 has updated the
+  // water stiffness: the first step, with the stiffness calibrated on the drained increment,
+  // is 6.7 % low, because the skeleton is softer at the small effective stress increment of the
+  // undrained step than its drained C_s over 0.1-1 MPa, and the water elements see only the
+  // overlap increments, not the pore volume that rearrangement closes.
+  for (std::size_t k = 1; k < r.steps.size(); ++k)
+    EXPECT_NEAR(r.steps[k].pore_pressure, r.steps[k].strain_closed_form,
+                0.05 * r.steps[k].strain_closed_form)
+        << "step " << k;
+}
