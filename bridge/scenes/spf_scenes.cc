@@ -332,8 +332,10 @@ struct Profile {
   std::vector<std::size_t> particles;
 };
 
-Profile measure_profile(const dem::Simulation& sim, const SampleFrame& f, const SandingTest& t,
-                        const spf::DarcyFlow* flow) {
+Profile measure_profile(dem::Simulation& sim, const dem::VesselWalls& walls, SampleFrame f,
+                        const SandingTest& t, const spf::DarcyFlow* flow) {
+  if (walls.shape != dem::VesselShape::box)
+    f.outer_radius = sim.walls()[walls.outer].radius;  // where the servo wall is now
   Profile p;
   const double r0 = t.well_radius + t.profile_margin;
   const double r1 = f.outer_radius - t.profile_margin;
@@ -393,12 +395,24 @@ struct ProfileComparison {
   double plastic_radius_dem = 0.0, plastic_radius_risnes = 0.0;
   double elastic_sigma_theta_max_error = 0.0;  ///< relative, rings beyond the Risnes R_c
   double elastic_sigma_theta_mean_error = 0.0;
+  /// Equilibrium of half the ring, a closed form for any material: the hoop force through a
+  /// radial cut equals sigma_r(R_0) R_0 - sigma_r(R_i) R_i (total stresses). Relative error of
+  /// the measured profile; negative when the rings do not span the whole wall.
+  double hoop_force_balance_error = -1.0;
+};
+
+/// What the walls impose, for the hoop force balance: total radial stress at both radii.
+struct RadialLoads {
+  double outer_total = 0.0;  ///< servo wall stress + P_0 (Pa)
+  double inner_total = 0.0;  ///< well pressure P_i (Pa)
+  double inner_radius = 0.0, outer_radius = 0.0;
 };
 
 /// Writes <name>.csv (DEM effective and total stresses, Risnes) and its plot; compares.
 ProfileComparison report_profile(RunContext& context, const std::string& name,
                                  const std::string& title, const Profile& p,
-                                 const std::optional<RisnesSolution>& risnes) {
+                                 const std::optional<RisnesSolution>& risnes,
+                                 const std::optional<RadialLoads>& loads) {
   CsvTable table;
   table.columns = {"r [m]",
                    "sigma_r DEM [Pa]",
@@ -432,6 +446,15 @@ ProfileComparison report_profile(RunContext& context, const std::string& name,
   }
   if (n_elastic > 0)
     c.elastic_sigma_theta_mean_error /= static_cast<double>(n_elastic);
+  if (loads) {
+    const double dr = (loads->outer_radius - loads->inner_radius) / static_cast<double>(p.r.size());
+    double hoop = 0.0;
+    for (std::size_t k = 0; k < p.r.size(); ++k)
+      hoop += (p.sigma_theta[k] + p.pressure[k]) * dr;
+    const double exact =
+        loads->outer_total * loads->outer_radius - loads->inner_total * loads->inner_radius;
+    c.hoop_force_balance_error = std::abs(hoop - exact) / std::abs(exact);
+  }
   context.write_csv(name + ".csv", table);
 
   PlotSpec plot;
@@ -456,6 +479,8 @@ ProfileComparison report_profile(RunContext& context, const std::string& name,
 
 nlohmann::json to_json(const ProfileComparison& c, bool with_reference) {
   nlohmann::json j = {{"plastic_radius_dem_m", c.plastic_radius_dem}};
+  if (c.hoop_force_balance_error >= 0.0)
+    j["hoop_force_balance_relative_error"] = c.hoop_force_balance_error;
   if (with_reference) {
     j["plastic_radius_risnes_m"] = c.plastic_radius_risnes;
     j["elastic_sigma_theta_max_relative_error"] = c.elastic_sigma_theta_max_error;
@@ -541,9 +566,19 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
     in.outer_pressure = in.inner_pressure = 0.0;
     dry_reference.emplace(in);
   }
-  const ProfileComparison dry_cmp =
-      report_profile(context, "profile_dry", "Stresses around the hole, dry",
-                     measure_profile(sim, frame, t, nullptr), dry_reference);
+  // The hoop force balance needs rings from the hole to the outer wall of a cylinder.
+  const auto radial_loads = [&](double outer_pressure, double well_pressure) {
+    std::optional<RadialLoads> loads;
+    if (isotropic_cylinder && t.profile_margin == 0.0) {
+      const dem::Wall& outer = sim.walls()[walls.outer];
+      loads =
+          RadialLoads{outer.stress() + outer_pressure, well_pressure, t.well_radius, outer.radius};
+    }
+    return loads;
+  };
+  const ProfileComparison dry_cmp = report_profile(
+      context, "profile_dry", "Stresses around the hole, dry",
+      measure_profile(sim, walls, frame, t, nullptr), dry_reference, radial_loads(0.0, 0.0));
   res["dry"] = to_json(dry_cmp, isotropic_cylinder);
   res["dry"]["equilibrium_converged"] = dry.converged;
   res["dry"]["bond_breaks_tension"] = dry_breaks.tension;
@@ -575,6 +610,7 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
     };
     t0 = std::chrono::steady_clock::now();
     bool converged = false;
+    double outer_pressure = scene.flow.outer_pressure;
     if (scene.schedule) {
       spf::LoadingSchedule schedule(*scene.schedule, sim.time(), production.cumulative_mass());
       auto progress = context.progress("loading schedule", "steps",
@@ -583,6 +619,7 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
         const spf::LoadStep step = schedule.current();
         set_lateral_targets(sim, walls, step.sigma_H, step.sigma_h);
         flow.set_outer_pressure(step.outer_pressure);
+        outer_pressure = step.outer_pressure;
         const spf::IterationReport r = cycle.iterate();
         record(r, step.outer_pressure, step.sigma_H);
         if (schedule.record(sim.time(), production.cumulative_mass()))
@@ -639,7 +676,8 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
     }
     const ProfileComparison flow_cmp =
         report_profile(context, "profile_flow", "Stresses around the hole, with flow",
-                       measure_profile(sim, frame, t, &flow), flow_reference);
+                       measure_profile(sim, walls, frame, t, &flow), flow_reference,
+                       radial_loads(outer_pressure, scene.flow.well_pressure));
     res["with_flow"] = to_json(flow_cmp, flow_reference.has_value());
     const BreakCounts final_breaks = write_breakout_map(
         context, "breakout_final", "Bond breaks after flow (red tension, blue shear)", sim.bonds(),
@@ -650,6 +688,10 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
     snapshots.write_particles(sim.particles(), sim.time());
   }
   write_sand_production(context, production, sim.time());
+  std::size_t remaining = 0;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    remaining += sim.particles().is_removed(i) ? 0 : 1;
+  res["grains_remaining"] = remaining;
   context.log("particles for ParaView: " + snapshots.xdmf_path().string());
   if (dry_reference)
     context.log("dry plastic radius: DEM " + dem::format_number(dry_cmp.plastic_radius_dem) +

@@ -7,3 +7,13 @@ target_compile_definitions(test_cli PRIVATE
   SANDBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli sandbridge)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
+
+# The sanding scene on the small thick-walled cylinder (about a minute).
+add_executable(test_sanding test_sanding.cc)
+target_link_libraries(test_sanding PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main
+                                           sandbridge_warnings)
+target_compile_definitions(test_sanding PRIVATE
+  SANDBRIDGE_EXECUTABLE="$<TARGET_FILE:sandbridge>"
+  SANDBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_sanding sandbridge)
+gtest_discover_tests(test_sanding DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS spf)

@@ -1,0 +1,60 @@
+// The spf-sanding scene through the command line, on the small thick-walled cylinder at a far-
+// field stress it carries (2 MPa) and a gentle flow (P0 = 0.5 MPa): whatever the material, the
+// measured hoop stresses must balance the wall loads (half-ring equilibrium, total stresses with
+// the pore pressure), and every grain must be accounted for (in the sample, drilled, produced).
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int run(const std::string& arguments) {
+  const std::string command = std::string(SANDBRIDGE_EXECUTABLE) + " " + arguments + " 2>&1";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  char buffer[512];
+  while (pipe && std::fgets(buffer, sizeof buffer, pipe))
+    std::fputs(buffer, stdout);
+  const int status = pipe ? ::pclose(pipe) : -1;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+}  // namespace
+
+TEST(SpfSanding, SmallThickWalledCylinderBalancesItsWallLoadsAndCountsEveryGrain) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("sandbridge-sanding-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string case_file =
+      std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/twc-risnes/twc-risnes-small.prm";
+  const int code = run("run " + case_file + " --quiet --output " + dir.string() +
+                       " --set 'Sanding test/Sigma H=2e6' --set 'Sanding test/Sigma h=2e6'"
+                       " --set 'Sanding test/axial stress=2e6'"
+                       " --set 'SPF/Darcy flow/outer pressure=0.5e6'"
+                       " --set 'SPF/Coupling cycle/maximum iterations=3'");
+  ASSERT_EQ(code, 0);
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  const nlohmann::json& r = summary["results"];
+
+  EXPECT_TRUE(r["consolidation_converged"].get<bool>());
+  EXPECT_TRUE(r["dry"]["equilibrium_converged"].get<bool>());
+  // Half-ring equilibrium: integral of sigma_theta dr = sigma_r(R_0) R_0 - sigma_r(R_i) R_i.
+  // The rings average over 2 mm, a couple of grains; 5 % allows for that.
+  EXPECT_LT(r["dry"]["hoop_force_balance_relative_error"].get<double>(), 0.05);
+  EXPECT_LT(r["with_flow"]["hoop_force_balance_relative_error"].get<double>(), 0.05);
+  // Every grain is somewhere: in the sample, drilled out, or produced.
+  EXPECT_EQ(r["grains"].get<long>(), r["grains_remaining"].get<long>() +
+                                         r["drilled_grains"].get<long>() +
+                                         r["produced_grains"].get<long>());
+  EXPECT_GT(r["flow"]["well_inflow_m3_per_s"].get<double>(), 0.0);
+  for (const char* f : {"profile_dry.csv", "profile_flow.csv", "breakout_dry_tension.csv",
+                        "sand_production.csv", "spf_iterations.csv", "particles/particles.xdmf"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+  fs::remove_all(dir);
+}
