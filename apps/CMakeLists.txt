@@ -3,6 +3,7 @@ add_library(sandbridge_cli
   bench/bench_dem.cc
   bench/bench_fem.cc
   cli/bench_command.cc
+  cli/calibrate_command.cc
   cli/case_reader.cc
   cli/params_command.cc
   cli/run_command.cc

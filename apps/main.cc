@@ -27,6 +27,8 @@ const Subcommand subcommands[] = {
      sandbridge::apps::verify_command},
     {"params", "print the full parameter reference", sandbridge::apps::params_command},
     {"bench", "benchmarks: throughput and memory of the engines", sandbridge::apps::bench_command},
+    {"calibrate", "virtual UCS and triaxial tests of a DEM material against target properties",
+     sandbridge::apps::calibrate_command},
 };
 
 void print_help() {

@@ -18,6 +18,10 @@ add_library(sandbridge_bridge
   verify/dem_cases.cc
   verify/fem_cases.cc
   verify/spf_cases.cc
+  calibrate/strength_analysis.cc
+  calibrate/compression_test.cc
+  calibrate/calibration_scene.cc
+  calibrate/calibration_table.cc
 )
 target_include_directories(sandbridge_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_bridge

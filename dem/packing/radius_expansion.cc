@@ -179,8 +179,9 @@ void RadiusExpansionParameters::declare_parameters(ParameterSchema& s) {
   s.declare_integer("expansion stages", 10, 1, 10000, "Growth stages to the full size.");
   s.declare_integer("steps per stage", 500, 1, 100000000, "Cycles after each growth stage.");
   s.declare_real("packing friction", 0.0, 0.0, 10.0, "1",
-                 "Grain friction while packing (a low value packs densely); the contact friction "
-                 "is restored afterwards.");
+                 "Grain friction while packing (a low value packs densely) and, in the "
+                 "calibration, while consolidating before bonding; the contact friction is "
+                 "restored afterwards.");
   s.declare_real("wall stiffness", 0.0, 0.0, 1.0e15, "N/m",
                  "Normal stiffness of the vessel walls, in series with the grain's (Eq. 4.9); 0 "
                  "means rigid.");

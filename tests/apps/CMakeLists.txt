@@ -7,3 +7,13 @@ target_compile_definitions(test_cli PRIVATE
   SANDBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli sandbridge)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
+
+# `sandbridge calibrate` and the strength analysis behind it (runs the small Castlegate case).
+add_executable(test_calibrate test_calibrate.cc)
+target_link_libraries(test_calibrate PRIVATE sandbridge_bridge nlohmann_json::nlohmann_json
+                                             GTest::gtest_main sandbridge_warnings)
+target_compile_definitions(test_calibrate PRIVATE
+  SANDBRIDGE_EXECUTABLE="$<TARGET_FILE:sandbridge>"
+  SANDBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_calibrate sandbridge)
+gtest_discover_tests(test_calibrate DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)

@@ -1,0 +1,398 @@
+// The dem-calibration scene (what `sandbridge calibrate` runs): a cylindrical sample of the
+// case's material is packed by radius expansion, consolidated, bonded, and then tested in
+// unconfined compression and in triaxial compression at two or more confinements. Young's
+// modulus (secant at 50 % of the peak, as the thesis's calibration of Castlegate sandstone),
+// Poisson's ratio, the UCS, and the Mohr-Coulomb cohesion and friction angle of the peaks are
+// compared with the case's target values.
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
+
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "bridge/calibrate/calibration.h"
+#include "bridge/calibrate/compression_test.h"
+#include "bridge/calibrate/strength_analysis.h"
+#include "bridge/input/dem_schema.h"
+#include "bridge/input/input_checks.h"
+#include "bridge/run/run_context.h"
+#include "bridge/scenes/scene.h"
+#include "dem/contact/parallel_bond.h"
+#include "dem/core/simulation.h"
+#include "dem/packing/drilling.h"
+#include "dem/packing/radius_expansion.h"
+
+namespace sandbridge::bridge {
+
+namespace {
+
+dem::ParameterSchema material_schema() {
+  dem::ParameterSchema schema;
+  dem::ContactParameters::declare_parameters(schema);
+  dem::IntegrationParameters::declare_parameters(schema);
+  dem::NeighborList::declare_parameters(schema);
+  dem::RadiusExpansionParameters::declare_parameters(schema);
+  dem::BondParameters::declare_parameters(schema);
+  return schema;
+}
+
+struct Target {
+  const char* key;       ///< parameter in Calibration/Targets
+  const char* quantity;  ///< as printed
+  const char* unit;
+  double scale;  ///< printed value = SI value / scale
+};
+
+const Target targets[] = {{"Young modulus", "Young's modulus E (secant at 50 %)", "GPa", 1e9},
+                          {"Poisson ratio", "Poisson's ratio nu", "1", 1.0},
+                          {"UCS", "UCS", "MPa", 1e6},
+                          {"Cohesion", "cohesion c", "MPa", 1e6},
+                          {"Friction angle", "friction angle phi", "deg", 1.0}};
+
+void declare_calibration(dealii::ParameterHandler& prm) {
+  declare_schema(material_schema(), prm);
+  using namespace dealii::Patterns;
+  prm.enter_subsection("Bonding");
+  prm.declare_entry("bond modulus", "20e9", Double(0.0, 1e15),
+                    "Units: Pa. Parallel bond modulus E_pb; each bond gets kn_bar = E_pb / (R_i + "
+                    "R_j) (PFC). 0 keeps 'Parallel bond/normal stiffness' and 'shear stiffness'.");
+  prm.declare_entry("shear to normal stiffness ratio", "0.2", Double(0.0, 100.0),
+                    "Units: 1. ks_bar / kn_bar of the bonds when the bond modulus is used.");
+  prm.declare_entry("seed", "1", Integer(0, 2147483647), "Seed of the choice of bonded contacts.");
+  prm.leave_subsection();
+  prm.enter_subsection("Calibration");
+  prm.declare_entry("consolidation stress", "1e6", Double(0.0, 1e10),
+                    "Units: Pa. Isotropic stress the sample is consolidated to before bonding.");
+  prm.declare_entry("confining stresses", "5e6, 10e6", List(Double(0.0, 1e10), 2, 20),
+                    "Units: Pa. Confinements of the triaxial tests (two or more, each > 0); an "
+                    "unconfined test is always run as well.");
+  prm.declare_entry("strain rate", "0.5", Double(0.0, 1e6),
+                    "Units: 1/s. Axial strain rate imposed by the platens.");
+  prm.declare_entry("max axial strain", "0.02", Double(0.0, 1.0),
+                    "Units: 1. A test stops at this axial strain at the latest.");
+  prm.declare_entry("post-peak stop fraction", "0.8", Double(0.0, 1.0),
+                    "Units: 1. A test stops when the deviator has fallen below this fraction of "
+                    "its peak.");
+  prm.declare_entry("record interval", "200", Integer(1, 100000000), "Steps between records.");
+  prm.declare_entry("stress tolerance", "0.01", Double(0.0, 1.0),
+                    "Units: 1. Relative distance of the wall stresses from their targets when a "
+                    "consolidation or confinement stage is done.");
+  prm.declare_entry("unbalanced force tolerance", "0.01", Double(0.0, 1.0),
+                    "Units: 1. Mean unbalanced over mean contact force when a stage is done (1 % "
+                    "as the thesis).");
+  prm.declare_entry("max equilibrium steps", "200000", Integer(1, 1000000000),
+                    "Steps allowed for each consolidation or confinement stage.");
+  prm.declare_entry("servo max velocity", "1", Double(0.0, 1e3),
+                    "Units: m/s. Largest speed the servo may give a wall.");
+  prm.declare_entry("threads", "1", Integer(1, 1024), "OpenMP threads of the DEM.");
+  prm.enter_subsection("Targets");
+  prm.declare_entry("Young modulus", "0", Double(0.0, 1e15),
+                    "Units: Pa. Target Young's modulus (0: none).");
+  prm.declare_entry("Poisson ratio", "0", Double(0.0, 0.5),
+                    "Units: 1. Target Poisson's ratio (0: none).");
+  prm.declare_entry("UCS", "0", Double(0.0, 1e12),
+                    "Units: Pa. Target unconfined compressive strength (0: none).");
+  prm.declare_entry("Cohesion", "0", Double(0.0, 1e12), "Units: Pa. Target cohesion (0: none).");
+  prm.declare_entry("Friction angle", "0", Double(0.0, 90.0),
+                    "Units: deg. Target friction angle (0: none).");
+  prm.leave_subsection();
+  prm.leave_subsection();
+}
+
+struct CalibrationScene {
+  dem::ContactParameters contact;
+  dem::IntegrationParameters integration;
+  dem::NeighborList neighbors;
+  dem::RadiusExpansionParameters packing;
+  dem::BondParameters bond;
+  double bond_modulus = 0.0, bond_shear_ratio = 0.2;
+  long bond_seed = 1;
+  double consolidation_stress = 1e6;
+  std::vector<double> confinements;
+  CompressionTestSettings test;
+  int threads = 1;
+  std::vector<double> target_values;  // in the order of `targets`
+};
+
+CalibrationScene read_calibration(const dealii::ParameterHandler& const_prm) {
+  const dem::ParameterValues values = values_of_schema(material_schema(), const_prm);
+  CalibrationScene s;
+  s.contact.parse_parameters(values);
+  s.integration.parse_parameters(values);
+  s.neighbors.parse_parameters(values);
+  s.packing.parse_parameters(values);
+  s.bond.parse_parameters(values);
+  auto& prm = const_cast<dealii::ParameterHandler&>(const_prm);  // getters are non-const
+  prm.enter_subsection("Bonding");
+  s.bond_modulus = prm.get_double("bond modulus");
+  s.bond_shear_ratio = prm.get_double("shear to normal stiffness ratio");
+  s.bond_seed = prm.get_integer("seed");
+  prm.leave_subsection();
+  if (s.packing.vessel.shape != dem::VesselShape::cylinder) {
+    dem::ParameterValues packing = values;
+    packing.enter_subsection("Packing");
+    throw InputError("Packing/vessel", packing.get_text("vessel"),
+                     "'cylinder' for the calibration tests");
+  }
+  prm.enter_subsection("Calibration");
+  s.consolidation_stress = prm.get_double("consolidation stress");
+  for (const std::string& item :
+       dealii::Utilities::split_string_list(prm.get("confining stresses")))
+    s.confinements.push_back(dealii::Utilities::string_to_double(item));
+  s.test.strain_rate = prm.get_double("strain rate");
+  s.test.max_axial_strain = prm.get_double("max axial strain");
+  s.test.post_peak_fraction = prm.get_double("post-peak stop fraction");
+  s.test.record_interval = prm.get_integer("record interval");
+  s.test.stress_tolerance = prm.get_double("stress tolerance");
+  s.test.force_tolerance = prm.get_double("unbalanced force tolerance");
+  s.test.max_equilibrium_steps = prm.get_integer("max equilibrium steps");
+  s.test.servo_max_velocity = prm.get_double("servo max velocity");
+  s.threads = static_cast<int>(prm.get_integer("threads"));
+  prm.enter_subsection("Targets");
+  for (const Target& t : targets)
+    s.target_values.push_back(prm.get_double(t.key));
+  prm.leave_subsection();
+  prm.leave_subsection();
+
+  require_input(s.consolidation_stress > 0.0, "Calibration/consolidation stress",
+                s.consolidation_stress, "> 0 Pa");
+  for (std::size_t k = 0; k < s.confinements.size(); ++k) {
+    require_input(s.confinements[k] > 0.0, "Calibration/confining stresses", s.confinements[k],
+                  "each > 0 Pa (the unconfined test is run anyway)");
+    require_input(k == 0 || s.confinements[k] > s.confinements[k - 1],
+                  "Calibration/confining stresses", s.confinements[k], "increasing values");
+  }
+  require_input(s.test.strain_rate > 0.0, "Calibration/strain rate", s.test.strain_rate, "> 0 1/s");
+  require_input(s.test.max_axial_strain > 0.0, "Calibration/max axial strain",
+                s.test.max_axial_strain, "> 0");
+  require_input(s.test.post_peak_fraction > 0.0 && s.test.post_peak_fraction < 1.0,
+                "Calibration/post-peak stop fraction", s.test.post_peak_fraction, "in (0, 1)");
+  return s;
+}
+
+void check_calibration(const dealii::ParameterHandler& prm) {
+  read_calibration(prm);
+}
+
+std::string test_name(double confinement) {
+  if (confinement == 0.0)
+    return "ucs";
+  char b[64];
+  std::snprintf(b, sizeof b, "triaxial_%gMPa", confinement * 1e-6);
+  return b;
+}
+
+void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
+  const CalibrationScene scene = read_calibration(prm);
+  dem::Simulation sample;
+  sample.contact() = scene.contact;
+  sample.integration() = scene.integration;
+  sample.neighbors() = scene.neighbors;
+  sample.set_threads(scene.threads);
+
+  // Preparation: radius expansion, consolidation, bonds.
+  auto t0 = std::chrono::steady_clock::now();
+  const dem::PackingResult packed = dem::pack_by_radius_expansion(sample, scene.packing);
+  context.log("packing: " + std::to_string(packed.n_particles) + " grains, time step " +
+              dem::format_number(sample.time_step()) + " s, porosity " +
+              dem::format_number(packed.porosity) + " (target " +
+              dem::format_number(packed.target_porosity) + "), unbalanced force ratio " +
+              dem::format_number(packed.unbalanced_force_ratio));
+  if (!packed.target_reached)
+    context.log("warning: " + packed.message);
+  // Consolidated with the packing friction too (frictionless in PFC's material genesis, so that
+  // the sample is dense and well coordinated when the bonds are installed).
+  const double friction = sample.contact().friction;
+  sample.contact().friction = scene.packing.friction;
+  const dem::CylinderConsolidationResult consolidated = dem::consolidate_cylinder(
+      sample, packed.walls, scene.consolidation_stress, scene.consolidation_stress,
+      scene.test.stress_tolerance, scene.test.force_tolerance, scene.test.max_equilibrium_steps);
+  sample.contact().friction = friction;
+  const double porosity = dem::vessel_porosity(sample, packed.walls);
+  context.log(std::string("consolidation to ") + dem::format_number(scene.consolidation_stress) +
+              " Pa " + (consolidated.converged ? "converged" : "did NOT converge") + " after " +
+              std::to_string(consolidated.steps) + " steps; porosity " +
+              dem::format_number(porosity) + ", contacts per grain " +
+              dem::format_number(2.0 * static_cast<double>(sample.statistics().n_contacts) /
+                                 static_cast<double>(packed.n_particles)));
+  const std::size_t n_bonds =
+      dem::bond_sample(sample, scene.bond, scene.bond_modulus, scene.bond_shear_ratio,
+                       static_cast<std::uint64_t>(scene.bond_seed));
+  context.log("bonds: " + std::to_string(n_bonds) + " of " +
+              std::to_string(sample.statistics().n_contacts) + " contacts; time step " +
+              dem::format_number(sample.time_step()) + " s");
+  context.timer().add("preparation",
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  auto& res = context.results();
+  res["packing"] = {{"grains", packed.n_particles},
+                    {"target_porosity", packed.target_porosity},
+                    {"porosity_after_expansion", packed.porosity},
+                    {"target_porosity_reached", packed.target_reached},
+                    {"message", packed.message},
+                    {"porosity_after_consolidation", porosity},
+                    {"consolidation_converged", consolidated.converged},
+                    {"bonds", n_bonds},
+                    {"time_step_s", sample.time_step()}};
+
+  // The tests, each on a copy of the prepared sample.
+  std::vector<double> confinements = {0.0};
+  confinements.insert(confinements.end(), scene.confinements.begin(), scene.confinements.end());
+  std::vector<double> sigma_3, peaks;
+  std::vector<CurveProperties> properties;
+  PlotSpec curves;
+  curves.title = "Virtual compression tests";
+  curves.xlabel = "axial strain [%]";
+  curves.ylabel = "axial stress sigma_1 [MPa]";
+  curves.x_scale = 100.0;
+  curves.y_scale = 1e-6;
+  nlohmann::json tests = nlohmann::json::array();
+  for (double confinement : confinements) {
+    const std::string name = test_name(confinement);
+    dem::Simulation sim = sample;
+    CompressionTestSettings settings = scene.test;
+    settings.confining_stress = confinement;
+    auto progress = context.progress(name, "permille strain",
+                                     static_cast<long>(1000.0 * settings.max_axial_strain));
+    const auto t1 = std::chrono::steady_clock::now();
+    const CompressionTestRecord rec = run_compression_test(
+        sim, packed.walls, settings,
+        [&](double strain) { progress.update(static_cast<long>(1000.0 * strain)); });
+    progress.finish();
+    context.timer().add(
+        "test " + name,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+    CsvTable table;
+    table.columns = {"step [1]",
+                     "axial strain [1]",
+                     "axial stress [Pa]",
+                     "lateral stress [Pa]",
+                     "lateral strain grains [1]",
+                     "radial strain wall [1]",
+                     "broken bonds [1]",
+                     "unbalanced force ratio [1]"};
+    for (std::size_t k = 0; k < rec.step.size(); ++k)
+      table.rows.push_back({rec.step[k], rec.curve.axial_strain[k], rec.curve.axial_stress[k],
+                            rec.lateral_stress[k], rec.curve.lateral_strain[k],
+                            rec.radial_wall_strain[k], rec.broken_bonds[k],
+                            rec.unbalanced_force_ratio[k]});
+    context.write_csv("stress_strain_" + name + ".csv", table);
+    curves.series.push_back(
+        {"stress_strain_" + name + ".csv", "axial strain [1]", "axial stress [Pa]",
+         confinement == 0.0 ? std::string("unconfined")
+                            : "sigma_3 = " + dem::format_number(confinement * 1e-6) + " MPa",
+         "-"});
+    const CurveProperties prop = analyse_curve(rec.curve);
+    // Poisson's ratio of a triaxial test from the lateral wall as well.
+    CompressionCurve wall_curve = rec.curve;
+    wall_curve.lateral_strain = rec.radial_wall_strain;
+    const double nu_wall = confinement > 0.0 ? analyse_curve(wall_curve).poisson_ratio : 0.0;
+    properties.push_back(prop);
+    sigma_3.push_back(confinement);
+    peaks.push_back(prop.peak_axial_stress);
+    tests.push_back({{"name", name},
+                     {"confining_stress_Pa", confinement},
+                     {"valid", prop.valid},
+                     {"peak_axial_stress_Pa", prop.peak_axial_stress},
+                     {"peak_strain", prop.peak_strain},
+                     {"peak_deviator_Pa", prop.peak_deviator},
+                     {"secant_modulus_Pa", prop.secant_modulus},
+                     {"elastic_modulus_Pa", prop.elastic_modulus},
+                     {"poisson_ratio_grains", prop.poisson_ratio},
+                     {"poisson_ratio_wall", nu_wall},
+                     {"confinement_converged", rec.confinement_converged},
+                     {"confinement_steps", rec.confinement_steps},
+                     {"loading_steps", rec.loading_steps},
+                     {"broken_bonds", rec.broken_bonds.back()},
+                     {"stop_reason", rec.stop_reason},
+                     {"peak_reached", rec.stop_reason == "past the peak"}});
+    context.log(name + ": peak sigma_1 " + dem::format_number(prop.peak_axial_stress) +
+                " Pa at axial strain " + dem::format_number(prop.peak_strain) + ", E50 " +
+                dem::format_number(prop.secant_modulus) + " Pa, nu " +
+                dem::format_number(prop.poisson_ratio) + ", " +
+                std::to_string(static_cast<long>(rec.broken_bonds.back())) + " broken bonds (" +
+                rec.stop_reason + ")");
+    if (rec.stop_reason != "past the peak")
+      context.log("warning: " + name +
+                  ": no peak before the maximum axial strain; its 'peak' is "
+                  "the stress there, a lower bound of the strength");
+    if (!rec.confinement_converged)
+      context.log("warning: " + name + ": the confinement stage did not converge");
+  }
+  res["tests"] = tests;
+
+  // Macro properties: E and nu averaged over the tests (as the thesis averages nu over the
+  // confinements), UCS from the unconfined test, c and phi from the envelope of the peaks.
+  double e_sum = 0.0, nu_sum = 0.0;
+  int n_valid = 0;
+  for (const CurveProperties& p : properties)
+    if (p.valid) {
+      e_sum += p.secant_modulus;
+      nu_sum += p.poisson_ratio;
+      ++n_valid;
+    }
+  const MohrCoulombFit mc = fit_mohr_coulomb(sigma_3, peaks);
+  const double nan = std::nan("");
+  const std::vector<double> obtained = {
+      n_valid > 0 ? e_sum / n_valid : nan, n_valid > 0 ? nu_sum / n_valid : nan,
+      properties.front().valid ? properties.front().peak_axial_stress : nan,
+      mc.valid ? mc.cohesion : nan, mc.valid ? mc.friction_angle_degrees : nan};
+  const auto json_number = [](double v) {
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+  };
+  res["young_modulus_Pa"] = json_number(obtained[0]);
+  res["poisson_ratio"] = json_number(obtained[1]);
+  res["ucs_Pa"] = json_number(obtained[2]);
+  res["cohesion_Pa"] = json_number(obtained[3]);
+  res["friction_angle_deg"] = json_number(obtained[4]);
+  res["mohr_coulomb"] = {{"valid", mc.valid},
+                         {"intercept_Pa", mc.intercept},
+                         {"slope", mc.slope},
+                         {"residuals_Pa", mc.residuals}};
+  nlohmann::json comparison = nlohmann::json::array();
+  for (std::size_t k = 0; k < std::size(targets); ++k) {
+    const double target = scene.target_values[k], value = obtained[k];
+    comparison.push_back(
+        {{"quantity", targets[k].quantity},
+         {"unit", targets[k].unit},
+         {"scale", targets[k].scale},
+         {"target", target > 0.0 ? nlohmann::json(target) : nlohmann::json()},
+         {"obtained", json_number(value)},
+         {"relative_difference",
+          target > 0.0 ? json_number((value - target) / target) : nlohmann::json()}});
+  }
+  res["comparison"] = comparison;
+  if (!mc.valid)
+    context.log("warning: the peaks give no Mohr-Coulomb envelope with c > 0 and phi > 0 (slope " +
+                dem::format_number(mc.slope) + ", intercept " + dem::format_number(mc.intercept) +
+                " Pa)");
+
+  context.plot("stress_strain", curves);
+  CsvTable envelope;
+  envelope.columns = {"sigma_3 [Pa]", "peak sigma_1 [Pa]", "envelope sigma_1 [Pa]"};
+  for (std::size_t k = 0; k < sigma_3.size(); ++k)
+    envelope.rows.push_back({sigma_3[k], peaks[k], mc.sigma_1(sigma_3[k])});
+  context.write_csv("mohr_coulomb.csv", envelope);
+  PlotSpec mc_plot;
+  mc_plot.title = "Peak strength and Mohr-Coulomb envelope";
+  mc_plot.xlabel = "confining stress sigma_3 [MPa]";
+  mc_plot.ylabel = "sigma_1 [MPa]";
+  mc_plot.x_scale = 1e-6;
+  mc_plot.y_scale = 1e-6;
+  mc_plot.series = {{"mohr_coulomb.csv", "sigma_3 [Pa]", "peak sigma_1 [Pa]", "DEM peaks", "o"},
+                    {"mohr_coulomb.csv", "sigma_3 [Pa]", "envelope sigma_1 [Pa]", "fit", "-"}};
+  context.plot("mohr_coulomb", mc_plot);
+}
+
+}  // namespace
+
+std::vector<Scene> calibration_scenes() {
+  return {{"dem-calibration",
+           "virtual UCS and triaxial tests on a bonded DEM cylinder: E, nu, UCS, c, phi against "
+           "targets",
+           declare_calibration, run_calibration, check_calibration}};
+}
+
+}  // namespace sandbridge::bridge
