@@ -36,5 +36,6 @@ std::vector<Scene> analytic_scenes();
 std::vector<Scene> dem_scenes();
 std::vector<Scene> fem_scenes();
 std::vector<Scene> spf_scenes();
+std::vector<Scene> calibration_scenes();
 
 }  // namespace sandbridge::bridge
