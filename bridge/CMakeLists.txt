@@ -13,11 +13,13 @@ add_library(sandbridge_bridge
   scenes/analytic_scenes.cc
   scenes/dem_scenes.cc
   scenes/fem_scenes.cc
+  scenes/sdp_scenes.cc
   verify/registry.cc
   verify/analytic_cases.cc
   verify/dem_cases.cc
   verify/fem_cases.cc
   verify/spf_cases.cc
+  verify/sdp_cases.cc
 )
 target_include_directories(sandbridge_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_bridge

@@ -35,5 +35,6 @@ std::vector<Scene> all_scenes();
 std::vector<Scene> analytic_scenes();
 std::vector<Scene> dem_scenes();
 std::vector<Scene> fem_scenes();
+std::vector<Scene> sdp_scenes();
 
 }  // namespace sandbridge::bridge

@@ -36,7 +36,7 @@ VerificationRow absolute_row(std::string quantity, double computed, double exact
 std::vector<VerificationCase> all_verification_cases() {
   std::vector<VerificationCase> cases;
   for (auto family : {analytic_verification_cases, dem_verification_cases, spf_verification_cases,
-                      fem_verification_cases})
+                      fem_verification_cases, sdp_verification_cases})
     for (auto& c : family())
       cases.push_back(std::move(c));
   return cases;

@@ -39,5 +39,6 @@ std::vector<VerificationCase> analytic_verification_cases();
 std::vector<VerificationCase> dem_verification_cases();
 std::vector<VerificationCase> fem_verification_cases();
 std::vector<VerificationCase> spf_verification_cases();
+std::vector<VerificationCase> sdp_verification_cases();
 
 }  // namespace sandbridge::bridge

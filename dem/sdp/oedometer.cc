@@ -68,8 +68,9 @@ void OedometerParameters::declare_parameters(ParameterSchema& s) {
   s.declare_integer("spheres along x", 25, 1, 100000, "Simple cubic lattice: spheres along x.");
   s.declare_integer("spheres along y", 25, 1, 100000, "Simple cubic lattice: spheres along y.");
   s.declare_integer("layers", 5, 1, 100000,
-                    "Spheres in height; each is one drainage layer of the dissipation "
-                    "(Fig. 4.26).");
+                    "Drainage layers of the dissipation, each with its own target (Fig. 4.26).");
+  s.declare_integer("spheres per layer", 1, 1, 100000,
+                    "Spheres in the height of one drainage layer (1 as Fig. 4.26).");
   s.declare_real("radius", 1.5e-3, 1e-9, 1.0, "m", "Sphere radius (Table 4.4).");
   s.declare_real("density", 2650.0, 1.0, 1e5, "kg/m^3", "Grain density.");
   s.declare_real("particle stiffness", 1.4e5, 1.0, 1e15, "N/m",
@@ -110,6 +111,7 @@ void OedometerParameters::parse_parameters(const ParameterValues& given) {
   nx = static_cast<int>(v.get_integer("spheres along x"));
   ny = static_cast<int>(v.get_integer("spheres along y"));
   n_layers = static_cast<int>(v.get_integer("layers"));
+  spheres_per_layer = static_cast<int>(v.get_integer("spheres per layer"));
   radius = v.get_real("radius");
   density = v.get_real("density");
   particle_stiffness = v.get_real("particle stiffness");
@@ -157,7 +159,7 @@ OedometerResult run_oedometer(const OedometerParameters& q,
   CubicLattice lattice;
   lattice.nx = q.nx;
   lattice.ny = q.ny;
-  lattice.nz = q.n_layers;
+  lattice.nz = q.n_layers * q.spheres_per_layer;
   lattice.radius = q.radius;
   lattice.density = q.density;
   const std::size_t first = add_cubic_lattice_in_box(sim, lattice, q.wall_stiffness, 0.0);

@@ -24,8 +24,9 @@ struct OedometerParameters {
   static void declare_parameters(ParameterSchema& schema);
   void parse_parameters(const ParameterValues& values);
 
-  int nx = 25, ny = 25;  ///< spheres across (Table 4.4: 75 mm / 3 mm)
-  int n_layers = 5;      ///< spheres in height, one drainage layer each (Fig. 4.26)
+  int nx = 25, ny = 25;       ///< spheres across (Table 4.4: 75 mm / 3 mm)
+  int n_layers = 5;           ///< drainage layers (Fig. 4.26)
+  int spheres_per_layer = 1;  ///< spheres in the height of one layer (Table 4.4: 1)
   double radius = 1.5e-3;
   double density = 2650.0;
   double particle_stiffness = 1.4e5;  ///< N/m, Table 4.4

@@ -8,6 +8,8 @@
 
 #include "dem/contact/kernels.h"
 #include "dem/core/simulation.h"
+#include "dem/packing/box_sample.h"
+#include "dem/sdp/cubic_lattice.h"
 #include "dem/sdp/oedometer.h"
 #include "dem/sdp/terzaghi.h"
 #include "dem/sdp/undrained_compression.h"
@@ -68,6 +70,35 @@ TEST(WaterCoupling, WaterForceActsOnTheOverlapIncrementSinceTheReference) {
       normal = std::abs(f.x);
   });
   EXPECT_NEAR(normal, 0.5 * kSolid * 3 * delta0 + 0.5 * kw * 2 * delta0, 1e-9 * normal);
+}
+
+TEST(WaterCoupling, SpatialRenumberingKeepsTheWaterElements) {
+  // The water stiffness and reference geometry are kept by stable particle id: renumbering the
+  // particles must leave the pore pressure the water elements carry unchanged.
+  Simulation sim;
+  sim.contact().contact_modulus = kSolid / (4.0 * kRadius);
+  CubicLattice lattice;
+  lattice.nx = lattice.ny = lattice.nz = 4;
+  lattice.radius = kRadius;
+  const std::size_t first = add_cubic_lattice_in_box(sim, lattice, 7e7, 0.0);
+  // Shuffle the insertion order so that renumbering really permutes.
+  for (std::size_t i = 0; i < sim.particles().size(); i += 2) {
+    const Vec3 a = sim.particles().position(i);
+    sim.particles().set_position(i, sim.particles().position(sim.particles().size() - 1 - i));
+    sim.particles().set_position(sim.particles().size() - 1 - i, a);
+  }
+  sim.setup();
+  WaterElements water(sim);
+  water.begin_undrained(1.4e10);
+  consolidate_box(sim, first, {1e6, 1e6, 1e6}, 1e-3, 1e-3, 100000);
+  const SampleStresses before = average_stresses(measure_particle_stresses(sim, water, 0.48));
+  ASSERT_GT(before.pore_pressure, 1e5);
+  sim.reorder_spatially();
+  const SampleStresses after = average_stresses(measure_particle_stresses(sim, water, 0.48));
+  EXPECT_NEAR(after.pore_pressure, before.pore_pressure, 1e-9 * before.pore_pressure);
+  sim.step(200);  // and the run goes on from the same state
+  const SampleStresses later = average_stresses(measure_particle_stresses(sim, water, 0.48));
+  EXPECT_NEAR(later.pore_pressure, before.pore_pressure, 1e-3 * before.pore_pressure);
 }
 
 TEST(WaterCoupling, CriticalTimeStepIncludesTheWaterStiffness) {
@@ -278,4 +309,26 @@ TEST(UndrainedCompression, IrregularPackingFollowsSkemptonB) {
     EXPECT_NEAR(r.steps[k].pore_pressure, r.steps[k].strain_closed_form,
                 0.05 * r.steps[k].strain_closed_form)
         << "step " << k;
+}
+
+TEST(Oedometer, ThinnerSpheresResolveTheEarlyTerzaghiProfile) {
+  // The early-time layer error comes from the contacts between layers one sphere thick; with
+  // three spheres per layer (radius 0.5 mm, same 15 mm height) the contacts between layers are a
+  // third of the contacts, and the error at T_v = 0.02 must fall.
+  const auto early_error = [](int spheres_per_layer) {
+    OedometerParameters q;
+    q.nx = q.ny = 3;
+    q.spheres_per_layer = spheres_per_layer;
+    q.radius = 1.5e-3 / spheres_per_layer;
+    q.time_factors = {0.02};
+    const OedometerResult r = run_oedometer(q);
+    EXPECT_TRUE(r.converged);
+    double e = 0.0;
+    const OedometerState& s = r.states.back();
+    for (std::size_t l = 0; l < s.layer_target.size(); ++l)
+      e = std::max(e, std::abs(s.layer_pressure_ratio[l] - s.layer_target[l]));
+    return e;
+  };
+  const double one = early_error(1), three = early_error(3);
+  EXPECT_LT(three, 0.5 * one) << "one sphere per layer " << one << ", three " << three;
 }

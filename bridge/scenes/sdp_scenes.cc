@@ -1,0 +1,228 @@
+// SDP scenes (thesis chapter 4): isotropic undrained compression of a box sample against
+// Skempton's B, and the oedometer consolidation with prescribed Terzaghi targets. Each writes
+// its history as CSV, plots it beside the closed form, and reports the errors.
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "bridge/input/dem_schema.h"
+#include "bridge/run/run_context.h"
+#include "bridge/scenes/scene.h"
+#include "dem/core/parameters.h"
+#include "dem/sdp/oedometer.h"
+#include "dem/sdp/undrained_compression.h"
+
+namespace sandbridge::bridge {
+
+namespace {
+
+// ---- Isotropic undrained compression --------------------------------------------------------
+
+dem::ParameterSchema undrained_schema() {
+  dem::ParameterSchema schema;
+  dem::sdp::UndrainedCompressionParameters::declare_parameters(schema);
+  return schema;
+}
+
+void declare_undrained(dealii::ParameterHandler& prm) {
+  declare_schema(undrained_schema(), prm);
+}
+
+dem::sdp::UndrainedCompressionParameters read_undrained(const dealii::ParameterHandler& prm) {
+  dem::sdp::UndrainedCompressionParameters q;
+  q.parse_parameters(values_of_schema(undrained_schema(), prm));
+  return q;
+}
+
+void check_undrained(const dealii::ParameterHandler& prm) {
+  read_undrained(prm);
+}
+
+void run_undrained(const dealii::ParameterHandler& prm, RunContext& context) {
+  const dem::sdp::UndrainedCompressionParameters q = read_undrained(prm);
+  context.log("SDP isotropic undrained compression, " + q.packing + " packing, 0 to " +
+              dem::format_number(q.maximum_stress * 1e-6) + " MPa");
+  auto progress = context.progress("undrained compression", "%", 100);
+  const auto t0 = std::chrono::steady_clock::now();
+  const dem::sdp::UndrainedCompressionResult r =
+      dem::sdp::run_undrained_compression(q, [&](const std::string&, double fraction) {
+        progress.update(static_cast<long>(100 * fraction));
+      });
+  progress.finish();
+  context.timer().add("cycling",
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+
+  CsvTable table;
+  table.columns = {"total stress [Pa]",
+                   "volumetric strain [1]",
+                   "pore pressure water elements [Pa]",
+                   "pore pressure void change [Pa]",
+                   "pore pressure K_f ln(Vp0/Vp) [Pa]",
+                   "Skempton B dsigma [Pa]",
+                   "eps_v / (n0 C_w) [Pa]",
+                   "mean effective stress [Pa]",
+                   "virtual water modulus [Pa]",
+                   "steps [1]"};
+  table.rows.push_back({0, 0, 0, 0, 0, 0, 0, 0, r.calibrated_modulus, 0});
+  for (const auto& s : r.steps)
+    table.rows.push_back({s.total_stress, s.volumetric_strain, s.pore_pressure, s.void_pressure,
+                          s.void_pressure_exact, s.skempton, s.strain_closed_form,
+                          s.effective_stress, s.virtual_modulus, static_cast<double>(s.steps)});
+  context.write_csv("undrained_compression.csv", table);
+
+  auto& res = context.results();
+  res["packing"] = q.packing;
+  res["particles"] = r.n_particles;
+  res["converged"] = r.converged;
+  res["seated_porosity"] = r.seated_porosity;
+  res["skeleton_compressibility_per_Pa"] = r.skeleton_compressibility;
+  res["skempton_B"] = r.skempton_b;
+  res["calibrated_virtual_water_modulus_Pa"] = r.calibrated_modulus;
+  res["time_step_solid_s"] = r.time_step_solid;
+  res["time_step_with_water_s"] = r.time_step_water;
+  res["max_error_against_B_dsigma"] = r.error_against_stress;
+  res["max_error_against_eps_v_over_n0_Cw"] = r.error_against_strain;
+  context.log("n0 = " + dem::format_number(r.seated_porosity) +
+              ", C_s = " + dem::format_number(r.skeleton_compressibility) + " 1/Pa, B = " +
+              dem::format_number(r.skempton_b) + "; largest error of the pore pressure " +
+              "against B dsigma " + dem::format_number(100 * r.error_against_stress) +
+              " %, against eps_v/(n0 C_w) " + dem::format_number(100 * r.error_against_strain) +
+              " %; time step " + dem::format_number(r.time_step_solid) + " s dry, " +
+              dem::format_number(r.time_step_water) + " s with water elements");
+
+  PlotSpec by_stress;
+  by_stress.title = "Undrained isotropic compression: pore pressure (Eq. 4.52)";
+  by_stress.xlabel = "total stress increment [MPa]";
+  by_stress.ylabel = "pore pressure [MPa]";
+  by_stress.x_scale = by_stress.y_scale = 1e-6;
+  by_stress.series = {{"undrained_compression.csv", "total stress [Pa]", "Skempton B dsigma [Pa]",
+                       "Skempton B (Eq. 4.52)", "-"},
+                      {"undrained_compression.csv", "total stress [Pa]",
+                       "pore pressure water elements [Pa]", "DEM water elements (Eq. 5.5)", "o"},
+                      {"undrained_compression.csv", "total stress [Pa]",
+                       "pore pressure void change [Pa]", "DEM void change (Eq. 4.58)", "x"}};
+  context.plot("pore_pressure_vs_stress", by_stress);
+  PlotSpec by_strain;
+  by_strain.title = "Undrained isotropic compression: pore pressure against volumetric strain";
+  by_strain.xlabel = "volumetric strain [1]";
+  by_strain.ylabel = "pore pressure [MPa]";
+  by_strain.y_scale = 1e-6;
+  by_strain.series = {{"undrained_compression.csv", "volumetric strain [1]",
+                       "eps_v / (n0 C_w) [Pa]", "eps_v / (n0 C_w) (Eq. 4.2)", "-"},
+                      {"undrained_compression.csv", "volumetric strain [1]",
+                       "pore pressure water elements [Pa]", "DEM water elements (Eq. 5.5)", "o"}};
+  context.plot("pore_pressure_vs_strain", by_strain);
+}
+
+// ---- Oedometer consolidation ----------------------------------------------------------------
+
+dem::ParameterSchema oedometer_schema() {
+  dem::ParameterSchema schema;
+  dem::sdp::OedometerParameters::declare_parameters(schema);
+  return schema;
+}
+
+void declare_oedometer(dealii::ParameterHandler& prm) {
+  declare_schema(oedometer_schema(), prm);
+}
+
+dem::sdp::OedometerParameters read_oedometer(const dealii::ParameterHandler& prm) {
+  dem::sdp::OedometerParameters q;
+  q.parse_parameters(values_of_schema(oedometer_schema(), prm));
+  return q;
+}
+
+void check_oedometer(const dealii::ParameterHandler& prm) {
+  read_oedometer(prm);
+}
+
+void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& context) {
+  const dem::sdp::OedometerParameters q = read_oedometer(prm);
+  context.log("SDP oedometer consolidation, " + std::to_string(q.nx) + " x " +
+              std::to_string(q.ny) + " x " + std::to_string(q.n_layers) +
+              " simple cubic spheres, dissipation " + q.dissipation);
+  auto progress = context.progress("oedometer", "%", 100);
+  const auto t0 = std::chrono::steady_clock::now();
+  const dem::sdp::OedometerResult r =
+      dem::sdp::run_oedometer(q, [&](const std::string&, double fraction) {
+        progress.update(static_cast<long>(100 * fraction));
+      });
+  progress.finish();
+  context.timer().add("cycling",
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+
+  CsvTable table;
+  table.columns = {"time factor [1]", "time [s]", "settlement [m]", "settlement Terzaghi [m]"};
+  for (int l = 0; l < q.n_layers; ++l) {
+    table.columns.push_back("layer " + std::to_string(l + 1) + " u/u0 DEM [1]");
+    table.columns.push_back("layer " + std::to_string(l + 1) + " u/u0 Terzaghi [1]");
+  }
+  table.columns.push_back("iterations [1]");
+  for (const auto& s : r.states) {
+    std::vector<double> row{s.time_factor, s.time, s.settlement, s.settlement_exact};
+    for (std::size_t l = 0; l < s.layer_target.size(); ++l) {
+      row.push_back(s.layer_pressure_ratio[l]);
+      row.push_back(s.layer_target[l]);
+    }
+    row.push_back(s.iterations);
+    table.rows.push_back(row);
+  }
+  context.write_csv("oedometer.csv", table);
+
+  auto& res = context.results();
+  res["particles"] = r.n_particles;
+  res["converged"] = r.converged;
+  res["seated_porosity"] = r.seated_porosity;
+  res["volume_compressibility_per_Pa"] = r.volume_compressibility;
+  res["skempton_B"] = r.skempton_b;
+  res["initial_pore_pressure_Pa"] = r.initial_pore_pressure;
+  res["initial_pore_pressure_B_dsigma_Pa"] = r.initial_pore_pressure_exact;
+  res["consolidation_coefficient_m2_per_s"] = r.consolidation_coefficient;
+  res["final_settlement_m"] = r.final_settlement;
+  res["max_layer_pressure_error"] = r.pressure_error;
+  res["max_settlement_error"] = r.settlement_error;
+  context.log("m_v = " + dem::format_number(r.volume_compressibility * 1e6) +
+              " m^2/MN, B = " + dem::format_number(r.skempton_b) +
+              ", u_i = " + dem::format_number(r.initial_pore_pressure) + " Pa (B dsigma " +
+              dem::format_number(r.initial_pore_pressure_exact) +
+              " Pa), c_v = " + dem::format_number(r.consolidation_coefficient) +
+              " m^2/s; largest layer pressure error " + dem::format_number(r.pressure_error) +
+              " u0, settlement error " + dem::format_number(100 * r.settlement_error) +
+              " % of the final settlement");
+
+  PlotSpec settlement;
+  settlement.title = "Oedometer: settlement (Eq. 4.65-4.67)";
+  settlement.xlabel = "time [s]";
+  settlement.ylabel = "settlement [mm]";
+  settlement.y_scale = 1e3;
+  settlement.series = {{"oedometer.csv", "time [s]", "settlement Terzaghi [m]", "Terzaghi", "-"},
+                       {"oedometer.csv", "time [s]", "settlement [m]", "DEM", "o"}};
+  context.plot("settlement", settlement);
+  PlotSpec layers;
+  layers.title = "Oedometer: layer pore pressures (Eq. 4.63), layer 1 at the closed base";
+  layers.xlabel = "time [s]";
+  layers.ylabel = "u / u0 [1]";
+  for (int l = 0; l < q.n_layers; ++l) {
+    const std::string name = "layer " + std::to_string(l + 1);
+    layers.series.push_back(
+        {"oedometer.csv", "time [s]", name + " u/u0 Terzaghi [1]", name + " Terzaghi", "-"});
+    layers.series.push_back(
+        {"oedometer.csv", "time [s]", name + " u/u0 DEM [1]", name + " DEM", "o"});
+  }
+  context.plot("layer_pore_pressures", layers);
+}
+
+}  // namespace
+
+std::vector<Scene> sdp_scenes() {
+  return {{"sdp-undrained-compression",
+           "SDP water elements: isotropic undrained compression against Skempton B",
+           declare_undrained, run_undrained, check_undrained},
+          {"sdp-oedometer", "SDP water elements: oedometer consolidation with Terzaghi targets",
+           declare_oedometer, run_oedometer_scene, check_oedometer}};
+}
+
+}  // namespace sandbridge::bridge
