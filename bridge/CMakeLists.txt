@@ -16,6 +16,7 @@ add_library(sandbridge_bridge
   scenes/sanding_output.cc
   scenes/dem_material.cc
   scenes/spf_scenes.cc
+  scenes/sdp_scenes.cc
   verify/registry.cc
   verify/analytic_cases.cc
   verify/dem_cases.cc
@@ -25,6 +26,7 @@ add_library(sandbridge_bridge
   calibrate/compression_test.cc
   calibrate/calibration_scene.cc
   calibrate/calibration_table.cc
+  verify/sdp_cases.cc
 )
 target_include_directories(sandbridge_bridge PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_bridge

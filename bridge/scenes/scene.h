@@ -37,5 +37,6 @@ std::vector<Scene> dem_scenes();
 std::vector<Scene> fem_scenes();
 std::vector<Scene> spf_scenes();
 std::vector<Scene> calibration_scenes();
+std::vector<Scene> sdp_scenes();
 
 }  // namespace sandbridge::bridge
