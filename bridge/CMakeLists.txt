@@ -2,6 +2,7 @@
 # The only module that sees both dem/ and fem/.
 add_library(sandbridge_bridge
   run/atomic_file.cc
+  run/checkpointer.cc
   run/phase_timer.cc
   run/progress.cc
   run/run_context.cc

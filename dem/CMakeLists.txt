@@ -4,9 +4,11 @@ add_library(sandbridge_dem
   core/particles.cc
   core/domain.cc
   core/simulation.cc
+  core/state_checkpoint.cc
   contact/contact_law.cc
   contact/parallel_bond.cc
   neighbor/neighbor_list.cc
+  neighbor/neighbor_list_checkpoint.cc
   wall/walls.cc
   bench/packing.cc
   bench/bench.cc

@@ -1,12 +1,16 @@
 #include <deal.II/base/parameter_handler.h>
 
 #include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include "apps/cli/case_reader.h"
 #include "apps/cli/commands.h"
+#include "bridge/run/checkpointer.h"
 #include "bridge/run/run_context.h"
 #include "bridge/scenes/scene.h"
+#include "dem/io/checkpoint_file.h"
 
 namespace sandbridge::apps {
 
@@ -17,10 +21,15 @@ namespace {
 void print_usage() {
   std::cout
       << "usage: sandbridge run CASE.prm|CASE.json [--output DIR] [--set \"Section/Key=value\"]..."
-         " [--overwrite] [--quiet]\n\n"
+         " [--overwrite] [--quiet]\n"
+         "       sandbridge run --resume DIR [--quiet]\n\n"
          "Runs the scene a case file names and writes into DIR (default results/<case "
          "name>): summary.json, log.txt, parameters.prm, CSV tables, plots/*.png and field "
          "snapshots. An existing non-empty DIR is refused unless --overwrite is given.\n\n"
+         "--resume DIR continues an interrupted run from its newest checkpoint "
+         "(DIR/checkpoints, written at the case's \"Checkpoint\" interval) with the parameters in "
+         "DIR/parameters.prm; on the same thread count the results are bit-identical to a run "
+         "that was never interrupted.\n\n"
          "scenes:\n";
   for (const auto& scene : bridge::all_scenes())
     std::printf("  %-22s %s\n", scene.name.c_str(), scene.summary.c_str());
@@ -28,6 +37,7 @@ void print_usage() {
 
 struct RunOptions {
   std::string case_file;
+  std::string resume;  ///< folder of an interrupted run
   std::string output;
   std::vector<std::string> overrides;
   bool overwrite = false;
@@ -55,6 +65,11 @@ bool parse_options(const Arguments& args, RunOptions& options) {
       if (!v)
         return false;
       options.overrides.push_back(*v);
+    } else if (a == "--resume") {
+      const auto* v = value("--resume");
+      if (!v)
+        return false;
+      options.resume = *v;
     } else if (a == "--overwrite") {
       options.overwrite = true;
     } else if (a == "--quiet") {
@@ -69,6 +84,18 @@ bool parse_options(const Arguments& args, RunOptions& options) {
                 << "')\n";
       return false;
     }
+  }
+  if (!options.resume.empty()) {
+    if (!options.case_file.empty() || !options.output.empty() || !options.overrides.empty() ||
+        options.overwrite) {
+      std::cerr << "sandbridge run: --resume DIR takes the case, the output folder and the "
+                   "parameters from DIR; a case file, --output, --set or --overwrite cannot be "
+                   "given with it\n";
+      return false;
+    }
+    options.output = options.resume;
+    options.case_file = (fs::path(options.resume) / "parameters.prm").string();
+    return true;
   }
   if (options.case_file.empty()) {
     std::cerr << "sandbridge run: no case file given (try --help)\n";
@@ -98,6 +125,67 @@ void prepare_output(const RunOptions& options) {
   fs::remove_all(dir);
 }
 
+// The first line where two texts differ, as "line N: 'a' against 'b'".
+std::string first_difference(const std::string& a, const std::string& b) {
+  std::istringstream in_a(a), in_b(b);
+  std::string line_a, line_b;
+  for (int line = 1;; ++line) {
+    const bool more_a = static_cast<bool>(std::getline(in_a, line_a));
+    const bool more_b = static_cast<bool>(std::getline(in_b, line_b));
+    if (!more_a && !more_b)
+      return "none";
+    if (!more_a)
+      line_a = "(end of file)";
+    if (!more_b)
+      line_b = "(end of file)";
+    if (line_a != line_b || !more_a || !more_b)
+      return "line " + std::to_string(line) + ": '" + line_a + "' against '" + line_b + "'";
+  }
+}
+
+// The checkpoint an interrupted run continues from, after checking that the run can be
+// continued: parameters.prm present and unchanged, a checkpoint there, written by this version.
+fs::path checkpoint_to_resume(const RunOptions& options, std::string& warning) {
+  const fs::path dir = options.resume;
+  if (!fs::is_directory(dir))
+    throw CaseError("--resume '" + dir.string() + "' is not a folder");
+  if (!fs::exists(dir / "parameters.prm"))
+    throw CaseError("--resume '" + dir.string() +
+                    "' holds no parameters.prm: it is not the folder of a sandbridge run");
+  if (fs::exists(dir / "summary.json"))
+    throw CaseError("--resume '" + dir.string() +
+                    "' holds a run that finished (summary.json); there is nothing to resume");
+  const fs::path file = bridge::newest_checkpoint(dir);
+  if (file.empty())
+    throw CaseError("--resume '" + dir.string() + "': no checkpoint in '" +
+                    (dir / "checkpoints").string() +
+                    "'; the run wrote none before it stopped (set \"Checkpoint/interval steps\" "
+                    "or \"Checkpoint/interval seconds\" in the case to have them)");
+  dem::CheckpointHeader header;
+  try {
+    header = dem::read_checkpoint_header(file);
+  } catch (const dem::CheckpointError& e) {
+    throw CaseError(std::string("--resume: ") + e.what());
+  }
+  if (header.program_version != SANDBRIDGE_VERSION)
+    throw CaseError("--resume: checkpoint '" + file.string() + "' was written by sandbridge " +
+                    header.program_version + "; this is sandbridge " + SANDBRIDGE_VERSION +
+                    ", which cannot continue it");
+  if (header.git_revision != SANDBRIDGE_GIT_REVISION)
+    warning = "warning: checkpoint written by git revision " + header.git_revision +
+              ", resumed by " + SANDBRIDGE_GIT_REVISION +
+              "; the results may differ from an uninterrupted run in the last digits";
+  std::ifstream in(dir / "parameters.prm");
+  std::stringstream parameters;
+  parameters << in.rdbuf();
+  if (parameters.str() != header.parameters)
+    throw CaseError("--resume: '" + (dir / "parameters.prm").string() +
+                    "' differs from the parameters the checkpoint was written with (" +
+                    first_difference(header.parameters, parameters.str()) +
+                    "); put the original back, or start a new run with the changed case");
+  return file;
+}
+
 }  // namespace
 
 int run_command(const Arguments& args) {
@@ -112,8 +200,12 @@ int run_command(const Arguments& args) {
 
   CaseReader reader;
   const bridge::Scene* scene = nullptr;
+  fs::path resume_from;
+  std::string resume_warning;
   const auto scenes = bridge::all_scenes();
   try {
+    if (!options.resume.empty())
+      resume_from = checkpoint_to_resume(options, resume_warning);
     reader.read_file(options.case_file);
     for (const auto& o : options.overrides)
       reader.set_override(o);
@@ -137,7 +229,8 @@ int run_command(const Arguments& args) {
     }
     if (scene->check)
       scene->check(reader.handler());  // bad input fails before any work
-    prepare_output(options);
+    if (options.resume.empty())
+      prepare_output(options);
   } catch (const CaseError& e) {
     std::cerr << "sandbridge run: error: " << e.what() << "\n";
     return 2;
@@ -146,15 +239,34 @@ int run_command(const Arguments& args) {
     return 2;
   }
 
-  bridge::RunContext context(options.output, options.quiet);
-  context.log(version_string() + ": scene '" + scene->name + "' from " + options.case_file);
-  context.write_text("parameters.prm", reader.values_as_prm());
+  const bool resuming = !resume_from.empty();
+  bridge::RunContext context(options.output, options.quiet, resuming);
+  // A resumed run records the parameters it was checked against, so that it can resume again.
+  std::string parameters = reader.values_as_prm();
+  if (resuming) {
+    std::ifstream in(fs::path(options.resume) / "parameters.prm");
+    std::stringstream text;
+    text << in.rdbuf();
+    parameters = text.str();
+  }
+  context.set_identity({SANDBRIDGE_VERSION, SANDBRIDGE_GIT_REVISION, parameters});
+  if (resuming) {
+    context.log(version_string() + ": resuming scene '" + scene->name + "' in " + options.resume);
+    if (!resume_warning.empty())
+      context.log(resume_warning);
+    context.set_resume_checkpoint(resume_from);
+  } else {
+    context.log(version_string() + ": scene '" + scene->name + "' from " + options.case_file);
+    context.write_text("parameters.prm", parameters);
+  }
   nlohmann::json info;
   info["case"] = options.case_file;
   info["scene"] = scene->name;
   info["version"] = SANDBRIDGE_VERSION;
   info["git_revision"] = SANDBRIDGE_GIT_REVISION;
   info["overrides"] = options.overrides;
+  if (resuming)
+    info["resumed_from"] = resume_from.string();
   info["parameters"] = reader.values_as_json();
   try {
     scene->run(reader.handler(), context);

@@ -53,10 +53,11 @@ std::string CsvTable::to_string() const {
   return out.str();
 }
 
-RunContext::RunContext(std::filesystem::path output_dir, bool quiet)
+RunContext::RunContext(std::filesystem::path output_dir, bool quiet, bool resume)
     : output_dir_(std::move(output_dir)), quiet_(quiet), start_(std::chrono::steady_clock::now()) {
   std::filesystem::create_directories(output_dir_ / "plots");
-  log_stream_.open(output_dir_ / partial_log_name);
+  // A resumed run continues the interrupted run's log (its times restart from zero).
+  log_stream_.open(output_dir_ / partial_log_name, resume ? std::ios::app : std::ios::trunc);
   if (!log_stream_)
     throw std::runtime_error("cannot create the log in '" + output_dir_.string() + "'");
 }

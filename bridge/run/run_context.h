@@ -39,16 +39,30 @@ struct PlotSpec {
   double y_scale = 1.0;  ///< factor applied to y values before drawing (1e-6: Pa to MPa)
 };
 
+/// What a checkpoint records about the run that wrote it.
+struct RunIdentity {
+  std::string program_version;
+  std::string git_revision;
+  std::string parameters;  ///< the case parameters as written to parameters.prm
+};
+
 class RunContext {
  public:
   /// Creates output_dir (which the caller has checked is new or may be overwritten) and the log.
-  /// quiet: log to log.txt only, not to standard output.
-  explicit RunContext(std::filesystem::path output_dir, bool quiet = false);
+  /// quiet: log to log.txt only, not to standard output. resume: output_dir holds an interrupted
+  /// run whose log is continued.
+  explicit RunContext(std::filesystem::path output_dir, bool quiet = false, bool resume = false);
   ~RunContext();
   RunContext(const RunContext&) = delete;
   RunContext& operator=(const RunContext&) = delete;
 
   const std::filesystem::path& output_dir() const { return output_dir_; }
+
+  void set_identity(RunIdentity identity) { identity_ = std::move(identity); }
+  const RunIdentity& identity() const { return identity_; }
+  /// The checkpoint a resumed run continues from; empty for a run from the start.
+  void set_resume_checkpoint(std::filesystem::path file) { resume_checkpoint_ = std::move(file); }
+  const std::filesystem::path& resume_checkpoint() const { return resume_checkpoint_; }
 
   void log(const std::string& message);
   Progress progress(const std::string& label, const std::string& unit, long total);
@@ -70,6 +84,8 @@ class RunContext {
 
  private:
   std::filesystem::path output_dir_;
+  RunIdentity identity_;
+  std::filesystem::path resume_checkpoint_;
   bool quiet_;
   std::ofstream log_stream_;
   nlohmann::json results_ = nlohmann::json::object();

@@ -48,6 +48,16 @@ void ContactParameters::declare_parameters(ParameterSchema& s) {
                  "Grain Young's modulus of the Hertz-Mindlin law.");
   s.declare_real("poisson ratio", 0.25, -1.0, 0.5, "1",
                  "Grain Poisson's ratio of the Hertz-Mindlin law.");
+  s.declare_selection("rolling resistance", "none", {"none", "elastic-plastic"},
+                      "Rolling resistance at particle and wall contacts: none, or the "
+                      "elastic-plastic spring-dashpot model (Ai et al. 2011, type C) with "
+                      "k_r = 2.25 k_n mu_r^2 R_r^2 and the limit moment mu_r R_r F_n.");
+  s.declare_real("rolling friction", 0.0, 0.0, 10.0, "1",
+                 "Coefficient of rolling resistance mu_r: the rolling moment is at most "
+                 "mu_r R_r F_n, R_r = R_i R_j / (R_i + R_j).");
+  s.declare_real("rolling damping", 0.0, 0.0, 10.0, "1",
+                 "Viscous rolling damping as a fraction of its critical value "
+                 "2 sqrt(I_r k_r), acting while the rolling spring is elastic.");
   s.leave_subsection();
 }
 
@@ -63,6 +73,9 @@ void ContactParameters::parse_parameters(const ParameterValues& v_in) {
   contact_modulus = v.get_real("contact modulus");
   young_modulus = v.get_real("young modulus");
   poisson_ratio = v.get_real("poisson ratio");
+  rolling_resistance = v.get_text("rolling resistance") == "elastic-plastic";
+  rolling_friction = v.get_real("rolling friction");
+  rolling_damping = v.get_real("rolling damping");
   check();
 }
 
@@ -76,6 +89,11 @@ void ContactParameters::check() const {
     throw InputError("Contact/restitution", dem::format_number(restitution), "0 < e <= 1");
   if (law == ContactLaw::linear && !(contact_modulus > 0.0))
     throw InputError("Contact/contact modulus", dem::format_number(contact_modulus), "> 0 Pa");
+  if (rolling_resistance && !(rolling_friction > 0.0))
+    throw InputError("Contact/rolling friction", dem::format_number(rolling_friction),
+                     "> 0 when Contact/rolling resistance is elastic-plastic");
+  if (!(rolling_damping >= 0.0))
+    throw InputError("Contact/rolling damping", dem::format_number(rolling_damping), ">= 0");
   if (law == ContactLaw::hertz_mindlin) {
     if (!(young_modulus > 0.0))
       throw InputError("Contact/young modulus", dem::format_number(young_modulus), "> 0 Pa");

@@ -40,6 +40,10 @@ class ContactParameters {
   double contact_modulus = 1.0e8;   ///< E_c of the linear law, k = 4 R E_c (Pa)
   double young_modulus = 7.0e10;    ///< grain Young's modulus of Hertz-Mindlin (Pa)
   double poisson_ratio = 0.25;      ///< grain Poisson's ratio of Hertz-Mindlin (1)
+  /// Rolling resistance (contact/rolling_resistance.h), off by default.
+  bool rolling_resistance = false;
+  double rolling_friction = 0.0;  ///< mu_r: limit moment mu_r R_r F_n (1)
+  double rolling_damping = 0.0;   ///< eta_r: fraction of the critical rolling damping (1)
 };
 
 }  // namespace sandbridge::dem

@@ -10,6 +10,9 @@
 
 namespace sandbridge::dem {
 
+class SectionWriter;
+class SectionReader;
+
 /// Bits of ParticleSystem::flags.
 enum ParticleFlag : std::uint8_t {
   flag_fixed = 1,    ///< velocity and spin prescribed, not integrated
@@ -52,6 +55,10 @@ class ParticleSystem {
 
   /// Reorders every array: the particle now at index k is the one that was at order[k].
   void permute(const std::vector<std::uint32_t>& order);
+
+  /// Every array and the next stable id, for checkpoints (core/state_checkpoint.cc).
+  void save_checkpoint(SectionWriter& out) const;
+  void load_checkpoint(const SectionReader& in);
 
   // Kinematics (m, m/s, rad/s).
   ParticleArray<double> x, y, z;

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "dem/contact/kernels.h"
+#include "dem/contact/rolling_resistance.h"
 
 namespace sandbridge::dem {
 
@@ -123,6 +124,10 @@ void Simulation::ensure_buffers() {
   for (auto& w : wall_shear_)
     if (w.size() != n)
       w.assign(n, Vec3{});
+  wall_rolling_.resize(contact_.rolling_resistance ? walls_.size() : 0);
+  for (auto& w : wall_rolling_)
+    if (w.size() != n)
+      w.assign(n, Vec3{});
 }
 
 double Simulation::critical_time_step() const {
@@ -187,6 +192,7 @@ double Simulation::critical_time_step() const {
 void Simulation::setup() {
   contact_.check();
   zeta_ = damping_ratio_from_restitution(contact_.restitution);
+  neighbors_.set_rolling_history(contact_.rolling_resistance);
   neighbors_.build(particles_, domain_);
   max_displacement2_ = -1.0;
   const double dt_crit = critical_time_step();
@@ -246,12 +252,18 @@ void Simulation::reorder_spatially() {
     std::uint32_t i, j;
     Vec3 shear;
   };
-  std::vector<Saved> saved;
+  std::vector<Saved> saved, saved_rolling;
   neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t, const Vec3& h) {
     if (h.x == 0.0 && h.y == 0.0 && h.z == 0.0)
       return;
     const std::uint32_t a = new_index[i], b = new_index[j];
     saved.push_back(a < b ? Saved{a, b, h} : Saved{b, a, -h});
+  });
+  neighbors_.for_each_rolling([&](std::uint32_t i, std::uint32_t j, const Vec3& m) {
+    if (m.x == 0.0 && m.y == 0.0 && m.z == 0.0)
+      return;
+    const std::uint32_t a = new_index[i], b = new_index[j];
+    saved_rolling.push_back(a < b ? Saved{a, b, m} : Saved{b, a, -m});
   });
   p.permute(order);
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
@@ -267,19 +279,23 @@ void Simulation::reorder_spatially() {
     bonds_.i[b] = i;
     bonds_.j[b] = j;
   }
-  for (auto& w : wall_shear_) {
-    if (w.size() != n)
-      continue;
-    std::vector<Vec3> v(n);
-    for (std::size_t k = 0; k < n; ++k)
-      v[k] = w[order[k]];
-    w.swap(v);
-  }
+  for (auto* histories : {&wall_shear_, &wall_rolling_})
+    for (auto& w : *histories) {
+      if (w.size() != n)
+        continue;
+      std::vector<Vec3> v(n);
+      for (std::size_t k = 0; k < n; ++k)
+        v[k] = w[order[k]];
+      w.swap(v);
+    }
   neighbors_.clear();
   neighbors_.build(p, domain_);
   for (const Saved& s : saved)
     if (Vec3* h = neighbors_.find(s.i, s.j))
       *h = s.shear;
+  for (const Saved& s : saved_rolling)
+    if (Vec3* m = neighbors_.find_rolling(s.i, s.j))
+      *m = s.shear;
   ensure_buffers();
   max_displacement2_ = -1.0;
 }
@@ -368,7 +384,11 @@ void Simulation::compute_pair_forces() {
   const double* rad = p.radius.data();
   const double* mass = p.mass.data();
   const double* kp = p.stiffness.data();
+  const double* inv_inertia = p.inv_inertia.data();
   const Domain& domain = domain_;
+  const bool roll = contact_.rolling_resistance;
+  const double mu_r = contact_.rolling_friction;
+  const double eta_r = contact_.rolling_damping;
 
 #pragma omp parallel
   {
@@ -388,6 +408,9 @@ void Simulation::compute_pair_forces() {
       const std::uint32_t* partner = blk.partner.data();
       const std::uint8_t* shift = blk.shift.data();
       Vec3* shear = blk.shear.data();
+      // Rolling histories exist once the list was built with rolling resistance on (setup()).
+      const bool roll_block = roll && !blk.rolling.empty();
+      Vec3* rolling = blk.rolling.data();
       for (std::size_t li = 0; li < blk.end - blk.begin; ++li) {
         const std::size_t i = blk.begin + li;
         const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i], ki = kp[i], mi = mass[i];
@@ -402,6 +425,8 @@ void Simulation::compute_pair_forces() {
           if (d2 >= rsum * rsum) {
             if (shear[k].x != 0.0 || shear[k].y != 0.0 || shear[k].z != 0.0)
               shear[k] = Vec3{};
+            if (roll_block)
+              rolling[k] = Vec3{};
             continue;
           }
           const double dist = std::sqrt(d2);
@@ -413,12 +438,14 @@ void Simulation::compute_pair_forces() {
           const Vec3 v_rel = vi - vj + cross(ai * wi + aj * wj, nrm);
           ContactEnergy e;
           Vec3 f;
+          double kn_tangent, fn_elastic;  // for the rolling spring
           if constexpr (L == ContactLaw::linear) {
             // Series stiffness (Eq. 4.9) and dashpots for the restitution.
             const ContactCoefficients c =
                 linear_pair_coefficients(ki, kp[j], mi, mass[j], ratio, sqrt_ratio, zeta, mu);
-            f = spring_dashpot_force<kEnergy>(c, linear_normal_force(c.kn, overlap), nrm, v_rel, dt,
-                                              shear[k], &e);
+            kn_tangent = c.kn;
+            fn_elastic = linear_normal_force(c.kn, overlap);
+            f = spring_dashpot_force<kEnergy>(c, fn_elastic, nrm, v_rel, dt, shear[k], &e);
             if constexpr (kEnergy)
               e.strain += 0.5 * c.kn * overlap * overlap;
           } else {
@@ -426,8 +453,9 @@ void Simulation::compute_pair_forces() {
             const double r_star = ri * rad[j] / rsum;
             const ContactCoefficients c =
                 hertz_mindlin_coefficients(e_star, g_star, r_star, overlap, zeta, m_eff, mu);
-            f = spring_dashpot_force<kEnergy>(c, hertz_normal_force(e_star, r_star, overlap), nrm,
-                                              v_rel, dt, shear[k], &e);
+            kn_tangent = 1.5 * c.kn;  // 2 E* a
+            fn_elastic = hertz_normal_force(e_star, r_star, overlap);
+            f = spring_dashpot_force<kEnergy>(c, fn_elastic, nrm, v_rel, dt, shear[k], &e);
             if constexpr (kEnergy)
               e.strain += hertz_strain_energy(e_star, r_star, overlap);
           }
@@ -435,6 +463,20 @@ void Simulation::compute_pair_forces() {
           fi += f;
           ti += ai * nxf;
           sink.add(j, -f, aj * nxf);
+          if (roll_block) {
+            const double r_r = rolling_radius(ri, rad[j]);
+            RollingCoefficients rc;
+            rc.stiffness = rolling_stiffness(kn_tangent, mu_r, r_r);
+            rc.limit = rolling_limit(mu_r, r_r, fn_elastic);
+            rc.damping = rolling_damping(eta_r,
+                                         rolling_inertia(1.0 / inv_inertia[i], mi, ri,
+                                                         1.0 / inv_inertia[j], mass[j], rad[j]),
+                                         rc.stiffness);
+            const Vec3 m_roll =
+                rolling_resistance_moment<kEnergy>(rc, nrm, wi - wj, dt, rolling[k], &e);
+            ti += m_roll;
+            sink.add(j, Vec3{}, -m_roll);
+          }
           ++local.contacts;
           if constexpr (kEnergy) {
             local.strain += e.strain;
@@ -541,6 +583,8 @@ void Simulation::compute_wall_forces() {
   for (std::size_t w = 0; w < walls_.size(); ++w) {
     Wall& wall = walls_[w];
     Vec3* shear = wall_shear_[w].data();
+    Vec3* rolling =
+        contact_.rolling_resistance && w < wall_rolling_.size() ? wall_rolling_[w].data() : nullptr;
     const double e_star = hertz_effective_modulus(contact_.young_modulus, contact_.poisson_ratio,
                                                   wall.young_modulus, wall.poisson_ratio);
     const double g_star = hertz_effective_shear_modulus(
@@ -561,19 +605,21 @@ void Simulation::compute_wall_forces() {
         const WallContactGeometry g = wall.contact(p.position(i), p.radius[i]);
         if (!(g.overlap > 0.0)) {
           shear[i] = Vec3{};
+          if (rolling)
+            rolling[i] = Vec3{};
           continue;
         }
         const double a = p.radius[i] - 0.5 * g.overlap;
         const Vec3 v_rel = p.velocity(i) + cross(a * p.spin(i), g.normal) - g.wall_velocity;
         ContactEnergy e;
         Vec3 f;
-        double kn;
+        double kn, fn_elastic;
         if (contact_.law == ContactLaw::linear) {
           kn = series_stiffness(p.stiffness[i], wall.stiffness);  // Eq. 4.9
           const ContactCoefficients c =
               linear_coefficients(kn, wall.shear_normal_ratio, zeta, p.mass[i], wall.friction);
-          f = spring_dashpot_force<kEnergy>(c, linear_normal_force(kn, g.overlap), g.normal, v_rel,
-                                            dt, shear[i], &e);
+          fn_elastic = linear_normal_force(kn, g.overlap);
+          f = spring_dashpot_force<kEnergy>(c, fn_elastic, g.normal, v_rel, dt, shear[i], &e);
           if constexpr (kEnergy)
             e.strain += 0.5 * kn * g.overlap * g.overlap;
         } else {
@@ -581,15 +627,26 @@ void Simulation::compute_wall_forces() {
           const ContactCoefficients c = hertz_mindlin_coefficients(
               e_star, g_star, r_star, g.overlap, zeta, p.mass[i], wall.friction);
           kn = 1.5 * c.kn;  // tangent stiffness 2 E* a
-          f = spring_dashpot_force<kEnergy>(c, hertz_normal_force(e_star, r_star, g.overlap),
-                                            g.normal, v_rel, dt, shear[i], &e);
+          fn_elastic = hertz_normal_force(e_star, r_star, g.overlap);
+          f = spring_dashpot_force<kEnergy>(c, fn_elastic, g.normal, v_rel, dt, shear[i], &e);
           if constexpr (kEnergy)
             e.strain += hertz_strain_energy(e_star, r_star, g.overlap);
+        }
+        Vec3 tq = a * cross(g.normal, f);
+        if (rolling) {
+          // A wall does not turn: the rolling radius and inertia are the sphere's own.
+          const double r_r = p.radius[i];
+          RollingCoefficients rc;
+          rc.stiffness = rolling_stiffness(kn, contact_.rolling_friction, r_r);
+          rc.limit = rolling_limit(contact_.rolling_friction, r_r, fn_elastic);
+          rc.damping = rolling_damping(
+              contact_.rolling_damping,
+              rolling_inertia(1.0 / p.inv_inertia[i], p.mass[i], r_r, 0.0, 0.0, 0.0), rc.stiffness);
+          tq += rolling_resistance_moment<kEnergy>(rc, g.normal, p.spin(i), dt, rolling[i], &e);
         }
         p.fx[i] += f.x;
         p.fy[i] += f.y;
         p.fz[i] += f.z;
-        const Vec3 tq = a * cross(g.normal, f);
         p.tx[i] += tq.x;
         p.ty[i] += tq.y;
         p.tz[i] += tq.z;

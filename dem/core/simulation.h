@@ -17,6 +17,7 @@
 
 #include "dem/contact/contact_law.h"
 #include "dem/contact/parallel_bond.h"
+#include "dem/core/checkpointable.h"
 #include "dem/core/domain.h"
 #include "dem/core/parameters.h"
 #include "dem/core/particles.h"
@@ -64,7 +65,7 @@ struct ContactStatistics {
   std::size_t n_bonds = 0;  ///< intact bonds
 };
 
-class Simulation {
+class Simulation : public Checkpointable {
  public:
   Simulation();
 
@@ -80,6 +81,7 @@ class Simulation {
   NeighborList& neighbors() { return neighbors_; }
   const NeighborList& neighbors() const { return neighbors_; }
   std::vector<Wall>& walls() { return walls_; }
+  const std::vector<Wall>& walls() const { return walls_; }
   BondSet& bonds() { return bonds_; }
   const BondSet& bonds() const { return bonds_; }
 
@@ -125,6 +127,15 @@ class Simulation {
   /// Mean resultant force over mean contact force (1), PFC's unbalanced-force ratio.
   double unbalanced_force_ratio() const;
 
+  /// The whole engine state in section "dem": parameters, particles, neighbour list with the
+  /// contact histories, bonds with their breaks, walls with their servo state and contact
+  /// histories, time, step, time step and energy budget (core/state_checkpoint.cc). A restored
+  /// simulation continues bit-identically on the same thread count; couplings are not part of
+  /// it (each saves its own section).
+  std::string checkpoint_section() const override { return "dem"; }
+  void save_checkpoint(SectionWriter& out) const override;
+  void load_checkpoint(const SectionReader& in) override;
+
   /// Visits every particle-particle contact in overlap with its contact point and the elastic
   /// force on i (N): f(i, j, contact_point, force_on_i).
   void for_each_contact(
@@ -151,7 +162,8 @@ class Simulation {
   NeighborList neighbors_;
   BondSet bonds_;
   std::vector<Wall> walls_;
-  std::vector<std::vector<Vec3>> wall_shear_;  // per wall, per particle
+  std::vector<std::vector<Vec3>> wall_shear_;    // per wall, per particle
+  std::vector<std::vector<Vec3>> wall_rolling_;  // per wall, per particle, when rolling is on
   std::vector<ForceCoupling*> couplings_;
 
   int n_threads_ = 1;

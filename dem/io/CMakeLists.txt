@@ -1,7 +1,9 @@
-# sandbridge_dem_io: particle snapshots (HDF5 + XDMF) for ParaView. Uses the OpenMPI build of
-# HDF5 that deal.II links, so that one process never holds two HDF5 libraries (DESIGN.md).
+# sandbridge_dem_io: particle snapshots (HDF5 + XDMF) for ParaView and checkpoint files. Uses the
+# OpenMPI build of HDF5 that deal.II links, so that one process never holds two HDF5 libraries (DESIGN.md).
 add_library(sandbridge_dem_io
   particle_snapshot.cc
+  checkpoint_file.cc
+  particle_fields.cc
 )
 target_include_directories(sandbridge_dem_io PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_dem_io

@@ -110,6 +110,14 @@ void SnapshotSeries::write_particles(const ParticleSystem& particles, double tim
     for (std::size_t i : kept)
       out.insert(out.end(), {values[3 * i], values[3 * i + 1], values[3 * i + 2]});
   }
+  for (const auto& [name, values] : extra.tensors) {
+    if (values.size() != 9 * particles.size())
+      throw std::invalid_argument("snapshot field '" + name + "' needs nine values per particle");
+    auto& out = fields.tensors[name];
+    for (std::size_t i : kept)
+      out.insert(out.end(), values.begin() + static_cast<long>(9 * i),
+                 values.begin() + static_cast<long>(9 * i + 9));
+  }
   write_snapshot(xyz, time, fields);
 }
 
@@ -134,6 +142,11 @@ void SnapshotSeries::write_snapshot(const std::vector<double>& xyz, double time,
       throw std::invalid_argument("snapshot field '" + name + "' has " +
                                   std::to_string(values.size()) + " values for " +
                                   std::to_string(n_points) + " points of three components");
+  for (const auto& [name, values] : fields.tensors)
+    if (values.size() != 9 * n_points)
+      throw std::invalid_argument("snapshot field '" + name + "' has " +
+                                  std::to_string(values.size()) + " values for " +
+                                  std::to_string(n_points) + " points of nine components");
   Snapshot snapshot;
   char file[64];
   std::snprintf(file, sizeof file, "_%06zu.h5", snapshots_.size());
@@ -154,6 +167,10 @@ void SnapshotSeries::write_snapshot(const std::vector<double>& xyz, double time,
     for (const auto& [name, values] : fields.vectors) {
       write_dataset(h5, name, values, snapshot.n_points, 3);
       snapshot.vectors.push_back(name);
+    }
+    for (const auto& [name, values] : fields.tensors) {
+      write_dataset(h5, name, values, snapshot.n_points, 9);
+      snapshot.tensors.push_back(name);
     }
     if (H5Fflush(h5, H5F_SCOPE_GLOBAL) < 0)
       throw std::runtime_error("HDF5: cannot flush '" + temporary.string() + "'");
@@ -180,10 +197,85 @@ void SnapshotSeries::write_xdmf() const {
     for (const auto& name : s.vectors)
       x << "    <Attribute Name=\"" << name << "\" AttributeType=\"Vector\" Center=\"Node\">"
         << data_item(s.file, name, s.n_points, 3) << "</Attribute>\n";
+    for (const auto& name : s.tensors)
+      x << "    <Attribute Name=\"" << name << "\" AttributeType=\"Tensor\" Center=\"Node\">"
+        << data_item(s.file, name, s.n_points, 9) << "</Attribute>\n";
     x << "  </Grid>\n";
   }
   x << "</Grid>\n</Domain>\n</Xdmf>\n";
   write_text_atomically(xdmf_path(), x.str());
+}
+
+namespace {
+// Field names as text: one line per snapshot, names separated by tabs.
+std::string join_names(const std::vector<std::vector<std::string>>& lists) {
+  std::string text;
+  for (const auto& names : lists) {
+    for (std::size_t k = 0; k < names.size(); ++k)
+      text += (k ? "\t" : "") + names[k];
+    text += "\n";
+  }
+  return text;
+}
+
+std::vector<std::vector<std::string>> split_names(const std::string& text) {
+  std::vector<std::vector<std::string>> lists;
+  std::istringstream lines(text);
+  std::string line;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> names;
+    std::istringstream items(line);
+    std::string name;
+    while (std::getline(items, name, '\t'))
+      names.push_back(name);
+    lists.push_back(std::move(names));
+  }
+  return lists;
+}
+}  // namespace
+
+void SnapshotSeries::save_checkpoint(SectionWriter& out) const {
+  std::vector<std::vector<std::string>> files, scalars, vectors, tensors;
+  std::vector<double> times;
+  std::vector<std::int64_t> n_points;
+  for (const Snapshot& s : snapshots_) {
+    files.push_back({s.file});
+    scalars.push_back(s.scalars);
+    vectors.push_back(s.vectors);
+    tensors.push_back(s.tensors);
+    times.push_back(s.time);
+    n_points.push_back(static_cast<std::int64_t>(s.n_points));
+  }
+  out.write_text("files", join_names(files));
+  out.write_text("scalars", join_names(scalars));
+  out.write_text("vectors", join_names(vectors));
+  out.write_text("tensors", join_names(tensors));
+  out.write_reals("times", times);
+  out.write_integers("points", n_points);
+}
+
+void SnapshotSeries::load_checkpoint(const SectionReader& in) {
+  const auto times = in.read_reals("times");
+  const std::size_t n = times.size();
+  const auto n_points = in.read_integers("points", n);
+  const auto files = split_names(in.read_text("files"));
+  const auto scalars = split_names(in.read_text("scalars"));
+  const auto vectors = split_names(in.read_text("vectors"));
+  const auto tensors = split_names(in.read_text("tensors"));
+  if (files.size() != n || scalars.size() != n || vectors.size() != n || tensors.size() != n)
+    throw CheckpointError(in.where() + ": the snapshot lists do not have " + std::to_string(n) +
+                          " entries each");
+  snapshots_.clear();
+  for (std::size_t k = 0; k < n; ++k) {
+    Snapshot s;
+    s.file = files[k].empty() ? "" : files[k][0];
+    s.time = times[k];
+    s.n_points = static_cast<std::size_t>(n_points[k]);
+    s.scalars = scalars[k];
+    s.vectors = vectors[k];
+    s.tensors = tensors[k];
+    snapshots_.push_back(std::move(s));
+  }
 }
 
 std::vector<double> read_snapshot_dataset(const std::filesystem::path& file,

@@ -51,6 +51,18 @@ const Vec3* NeighborList::find(std::uint32_t i, std::uint32_t j) const {
   return &blk.shear[static_cast<std::size_t>(it - blk.partner.begin())];
 }
 
+Vec3* NeighborList::find_rolling(std::uint32_t i, std::uint32_t j) {
+  Vec3* shear = find(i, j);
+  if (!shear)
+    return nullptr;
+  if (i > j)
+    std::swap(i, j);
+  NeighborBlock& blk = blocks_[block_used_ > 0 ? i / block_used_ : 0];
+  if (blk.rolling.empty())
+    return nullptr;
+  return &blk.rolling[static_cast<std::size_t>(shear - blk.shear.data())];
+}
+
 std::size_t NeighborList::n_pairs() const {
   std::size_t n = 0;
   for (const auto& b : blocks_)
@@ -252,6 +264,7 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
     nb.partner.assign(partner.begin(), partner.end());
     nb.shift.assign(shift.begin(), shift.end());
     nb.shear.assign(n_new, Vec3{});
+    nb.rolling.assign(rolling_ ? n_new : 0, Vec3{});
     if (b < old_blocks.size()) {
       NeighborBlock& ob = old_blocks[b];
       // Carry histories over by merging the sorted old and new segments.
@@ -265,6 +278,8 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
           } else if (ob.partner[o] > nb.partner[a]) {
             ++a;
           } else {
+            if (!nb.rolling.empty() && !ob.rolling.empty())
+              nb.rolling[a] = ob.rolling[o];
             nb.shear[a++] = ob.shear[o++];
           }
         }

@@ -14,6 +14,9 @@
 
 namespace sandbridge::dem {
 
+class SectionWriter;
+class SectionReader;
+
 /// The pairs of the particles begin..end-1, in CSR layout: pairs of particle i are
 /// start[i - begin] .. start[i - begin + 1] - 1. The list is stored in blocks of particles so
 /// that a rebuild holds the old and the new copy of one block at a time, not of the whole list.
@@ -23,6 +26,7 @@ struct NeighborBlock {
   std::vector<std::uint32_t> partner;
   std::vector<std::uint8_t> shift;
   std::vector<Vec3> shear;
+  std::vector<Vec3> rolling;  ///< rolling spring moments (N m); empty unless rolling is on
 };
 
 class NeighborList {
@@ -64,11 +68,32 @@ class NeighborList {
   Vec3* find(std::uint32_t i, std::uint32_t j) {
     return const_cast<Vec3*>(static_cast<const NeighborList&>(*this).find(i, j));
   }
+  /// Whether pairs carry a rolling resistance history beside the tangential one.
+  void set_rolling_history(bool on) { rolling_ = on; }
+  bool rolling_history() const { return rolling_; }
+  /// The rolling history of pair (i, j), or nullptr when the pair is not in the list or rolling
+  /// histories are off.
+  Vec3* find_rolling(std::uint32_t i, std::uint32_t j);
   /// Forgets the list (the next build starts without histories).
   void clear() {
     blocks_.clear();
     built_ = false;
   }
+  /// Visits every pair with a rolling history: f(i, j, rolling_history).
+  template <class F>
+  void for_each_rolling(F&& f) const {
+    for (const NeighborBlock& b : blocks_)
+      if (!b.rolling.empty())
+        for (std::uint32_t i = b.begin; i < b.end; ++i)
+          for (std::uint32_t k = b.start[i - b.begin]; k < b.start[i - b.begin + 1]; ++k)
+            f(i, b.partner[k], b.rolling[k]);
+  }
+  /// The list as it is (pairs, shifts, histories, the positions of the last build and the
+  /// settings), so that a restored run rebuilds at the same steps as the original
+  /// (neighbor/neighbor_list_checkpoint.cc).
+  void save_checkpoint(SectionWriter& out) const;
+  void load_checkpoint(const SectionReader& in);
+
   /// Visits every pair: f(i, j, shift_index, shear_history).
   template <class F>
   void for_each_pair(F&& f) const {
@@ -81,6 +106,7 @@ class NeighborList {
  private:
   double skin_fraction_ = 0.1;
   long reorder_interval_ = 0;
+  bool rolling_ = false;
   double skin_ = 0.0;
   std::uint32_t block_size_ = 2048;
   std::uint32_t block_used_ = 0;  // block size of the current list

@@ -7,3 +7,12 @@ target_compile_definitions(test_cli PRIVATE
   SANDBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli sandbridge)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60)
+# Killing a run and resuming it from its checkpoint.
+add_executable(test_resume test_resume.cc)
+target_link_libraries(test_resume PRIVATE sandbridge_bridge nlohmann_json::nlohmann_json
+                                          GTest::gtest_main sandbridge_warnings)
+target_compile_definitions(test_resume PRIVATE
+  SANDBRIDGE_EXECUTABLE="$<TARGET_FILE:sandbridge>"
+  SANDBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_resume sandbridge)
+gtest_discover_tests(test_resume DISCOVERY_TIMEOUT 60)

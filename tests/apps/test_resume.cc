@@ -1,0 +1,265 @@
+// `sandbridge run --resume`: a small dem-box-consolidation case (consolidation, then bonding
+// and a hold) is killed with SIGKILL after its first checkpoint, resumed, and must end with the
+// same summary numbers, history and final particle state, bit for bit, as a run that was never
+// interrupted; the kill may lose at most one checkpoint interval. And the refusals: no
+// checkpoint, changed parameters, another program version, a finished run.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "bridge/run/checkpointer.h"
+#include "dem/io/checkpoint_file.h"
+#include "dem/io/particle_snapshot.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kCheckpointSeconds = 0.3;
+
+struct Result {
+  int exit_code = -1;
+  std::string output;
+};
+
+Result run_cli(const std::string& arguments) {
+  const std::string command = std::string(SANDBRIDGE_EXECUTABLE) + " " + arguments + " 2>&1";
+  Result result;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  char buffer[512];
+  while (pipe && std::fgets(buffer, sizeof buffer, pipe))
+    result.output += buffer;
+  const int status = pipe ? ::pclose(pipe) : -1;
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return result;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The consolidation case, cut down: 200 grains in a 7 mm box consolidated to 5 %, then bonded
+// (random bond radii) and held for 3000 steps, in which a few bonds break; a checkpoint every
+// 0.3 s of wall-clock time. About 10,000 steps, 2-3 s.
+std::string case_arguments() {
+  const std::string sets[] = {"Sample/number of particles=200",
+                              "Sample/box size=0.007",
+                              "Consolidation/target stress z=3e5",
+                              "Consolidation/stress tolerance=0.05",
+                              "Consolidation/unbalanced force tolerance=0.05",
+                              "Hold/steps=3000",
+                              "Hold/bond the sample=true",
+                              "Parallel bond/normal stiffness=2e12",
+                              "Parallel bond/shear stiffness=2e12",
+                              "Parallel bond/normal strength=1e6",
+                              "Parallel bond/shear strength=1e6",
+                              "Parallel bond/radius multiplier min=0.5",
+                              "Parallel bond/radius multiplier max=1",
+                              "Parallel bond/gap tolerance=1e-5",
+                              "Checkpoint/interval seconds=" + std::to_string(kCheckpointSeconds)};
+  std::string args = std::string(SANDBRIDGE_SOURCE_DIR) +
+                     "/cases/dem-box-consolidation/dem-box-consolidation.prm --quiet";
+  for (const auto& s : sets)
+    args += " --set \"" + s + "\"";
+  return args;
+}
+
+// Starts sandbridge without a shell so that the test holds its process id.
+pid_t start_cli(const std::vector<std::string>& arguments) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(SANDBRIDGE_EXECUTABLE));
+    for (const auto& a : arguments)
+      argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(SANDBRIDGE_EXECUTABLE, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::vector<std::string> split_arguments(const std::string& args) {
+  // The case arguments as argv entries: words, with "..." groups kept whole.
+  std::vector<std::string> out;
+  std::string word;
+  bool quoted = false;
+  for (char c : args) {
+    if (c == '"') {
+      quoted = !quoted;
+    } else if (c == ' ' && !quoted) {
+      if (!word.empty())
+        out.push_back(word);
+      word.clear();
+    } else {
+      word += c;
+    }
+  }
+  if (!word.empty())
+    out.push_back(word);
+  return out;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+class Resume : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // The plots are not what is tested here; an empty plotting script saves seconds per run.
+    const fs::path no_plot = fs::temp_directory_path() / "sandbridge-resume-no-plot.py";
+    std::ofstream(no_plot) << "\n";
+    ::setenv("SANDBRIDGE_PLOT_SCRIPT", no_plot.c_str(), 1);
+    dir_ = fs::temp_directory_path() /
+           ("sandbridge-resume-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+            std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void expect_rejected(const Result& r, const std::vector<std::string>& fragments) {
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    for (const auto& f : fragments)
+      EXPECT_NE(r.output.find(f), std::string::npos) << r.output;
+  }
+  fs::path dir_;
+};
+
+TEST_F(Resume, KilledRunResumesBitIdenticallyAndLosesAtMostOneInterval) {
+  const fs::path straight = dir_ / "straight", killed = dir_ / "killed";
+  auto t0 = std::chrono::steady_clock::now();
+  const Result a = run_cli("run " + case_arguments() + " --output " + straight.string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const double straight_seconds = seconds_since(t0);
+
+  // Start the same run, wait for its first checkpoint, let it go on for 1.5 intervals (so that
+  // the kill falls between two checkpoints), then kill it.
+  auto args = split_arguments("run " + case_arguments());
+  args.push_back("--output");
+  args.push_back(killed.string());
+  t0 = std::chrono::steady_clock::now();
+  const pid_t pid = start_cli(args);
+  ASSERT_GT(pid, 0);
+  while (sandbridge::bridge::newest_checkpoint(killed).empty() && seconds_since(t0) < 60.0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const double first_checkpoint_seconds = seconds_since(t0);
+  ASSERT_FALSE(sandbridge::bridge::newest_checkpoint(killed).empty())
+      << "no checkpoint within 60 s";
+  std::this_thread::sleep_for(std::chrono::duration<double>(1.5 * kCheckpointSeconds));
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the run ended before it could be killed";
+  ::kill(pid, SIGKILL);
+  const auto kill_time = fs::file_time_type::clock::now();
+  const double kill_seconds = seconds_since(t0);
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_FALSE(fs::exists(killed / "summary.json"));
+
+  // What the kill lost: the wall-clock time since the newest complete checkpoint.
+  const fs::path newest = sandbridge::bridge::newest_checkpoint(killed);
+  const double lost_seconds =
+      std::chrono::duration<double>(kill_time - fs::last_write_time(newest)).count();
+  const long checkpoint_step = sandbridge::dem::read_checkpoint_header(newest).step;
+  // One interval, plus the 100 steps between checks and the write itself (well below 0.1 s).
+  EXPECT_LE(lost_seconds, kCheckpointSeconds + 0.1);
+
+  t0 = std::chrono::steady_clock::now();
+  const Result b = run_cli("run --resume " + killed.string() + " --quiet");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  const double resume_seconds = seconds_since(t0);
+  std::printf(
+      "uninterrupted run %.2f s; killed run: first checkpoint after %.2f s, killed after %.2f s, "
+      "%.3f s after its newest checkpoint (step %ld); resumed run %.2f s\n",
+      straight_seconds, first_checkpoint_seconds, kill_seconds, lost_seconds, checkpoint_step,
+      resume_seconds);
+
+  const auto sa = nlohmann::json::parse(slurp(straight / "summary.json"));
+  const auto sb = nlohmann::json::parse(slurp(killed / "summary.json"));
+  EXPECT_EQ(sa["results"], sb["results"]) << sa["results"].dump(1) << "\n" << sb["results"].dump(1);
+  EXPECT_EQ(sb["resumed_from"], newest.string());
+  EXPECT_GT(sa["results"]["bonds_broken"].get<long>(), 0);  // the hold broke some bonds
+  EXPECT_EQ(slurp(straight / "consolidation_history.csv"),
+            slurp(killed / "consolidation_history.csv"));
+  EXPECT_EQ(slurp(straight / "particles" / "particles.xdmf"),
+            slurp(killed / "particles" / "particles.xdmf"));
+  // The final particle snapshot, bit for bit.
+  std::string last;
+  for (const auto& e : fs::directory_iterator(straight / "particles"))
+    if (e.path().extension() == ".h5" && e.path().filename().string() > last)
+      last = e.path().filename().string();
+  for (const char* field : {"position", "velocity", "spin"}) {
+    const auto pa = sandbridge::dem::read_snapshot_dataset(straight / "particles" / last, field);
+    const auto pb = sandbridge::dem::read_snapshot_dataset(killed / "particles" / last, field);
+    ASSERT_EQ(pa.size(), pb.size());
+    EXPECT_EQ(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(double)), 0) << field;
+  }
+  EXPECT_TRUE(fs::exists(killed / "log.txt"));
+  EXPECT_NE(slurp(killed / "log.txt").find("resumed from"), std::string::npos);
+
+  // A finished run has nothing to resume.
+  expect_rejected(run_cli("run --resume " + killed.string()), {"finished", "nothing to resume"});
+}
+
+TEST_F(Resume, RefusedWithoutCheckpointWithChangedParametersOrAnotherVersion) {
+  const fs::path run = dir_ / "run";
+  const Result a = run_cli("run " + case_arguments() + " --output " + run.string() +
+                           " --set \"Checkpoint/interval steps=3000\"");
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const std::string parameters = slurp(run / "parameters.prm");
+  const fs::path checkpoint = sandbridge::bridge::newest_checkpoint(run);
+  ASSERT_FALSE(checkpoint.empty());
+
+  // A run folder as a killed run leaves it: no summary.json.
+  const auto interrupted = [&](const std::string& name) {
+    const fs::path d = dir_ / name;
+    fs::create_directories(d / "checkpoints");
+    std::ofstream(d / "parameters.prm") << parameters;
+    return d;
+  };
+  const fs::path none = interrupted("none");
+  expect_rejected(run_cli("run --resume " + none.string()), {"no checkpoint in"});
+
+  const fs::path changed = interrupted("changed");
+  fs::copy_file(checkpoint, changed / "checkpoints" / checkpoint.filename());
+  std::string edited = parameters;
+  const std::string key = "set friction";
+  edited.insert(edited.find("=", edited.find(key)) + 1, " 0.25 #");
+  std::ofstream(changed / "parameters.prm") << edited;
+  expect_rejected(run_cli("run --resume " + changed.string()),
+                  {"differs from the parameters the checkpoint was written with", "0.25"});
+
+  const fs::path old = interrupted("old");
+  sandbridge::dem::CheckpointHeader header = sandbridge::dem::read_checkpoint_header(checkpoint);
+  header.program_version = "0.0.1";
+  sandbridge::dem::write_checkpoint(old / "checkpoints" / checkpoint.filename(), header, {});
+  expect_rejected(run_cli("run --resume " + old.string()),
+                  {"written by sandbridge 0.0.1", "cannot continue it"});
+
+  const fs::path format = interrupted("format");
+  header.format_version = sandbridge::dem::checkpoint_format_version + 1;
+  sandbridge::dem::write_checkpoint(format / "checkpoints" / checkpoint.filename(), header, {});
+  expect_rejected(run_cli("run --resume " + format.string()), {"format version"});
+
+  expect_rejected(run_cli("run --resume " + (dir_ / "missing").string()), {"is not a folder"});
+  expect_rejected(run_cli("run --resume " + run.string() + " --set \"Hold/steps=1\""),
+                  {"cannot be given with it"});
+}
+
+}  // namespace
