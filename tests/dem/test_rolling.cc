@@ -1,7 +1,8 @@
 // Rolling resistance, elastic-plastic spring-dashpot (Ai et al. 2011, type C): the kernel's
 // elastic moment is k_r times the relative rolling rotation, its plastic moment exactly
 // mu_r R_r F_n, its dashpot -C_r w_r; and a sphere rolling on a plane decelerates at the closed
-// form -(5/7) mu_r g (angular deceleration from the limiting moment with the rolling constraint).
+// form -(5/7) mu_r g (angular deceleration from the limiting moment with the rolling constraint)
+// with the energy balance closed by the rolling work.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -117,6 +118,7 @@ TEST(RollingResistance, SphereRollingOnAPlaneDeceleratesAtTheClosedFormRate) {
   sim.particles().set_spin(0, {0.0, v0 / R, 0.0});
   const double dt = 0.1 * std::sqrt(m / k);
   sim.integration().time_step = dt;
+  sim.enable_energy(true);  // the rolling spring, its plastic work and dashpot are booked
   sim.setup();
 
   const double expected = -5.0 / 7.0 * mu_r * g;
@@ -137,13 +139,20 @@ TEST(RollingResistance, SphereRollingOnAPlaneDeceleratesAtTheClosedFormRate) {
   }
   const double slope_v = (n * stv - st * sv) / (n * stt - st * st);
   const double slope_w = (n * stw - st * sw) / (n * stt - st * st);
-  std::printf("deceleration %.6g m/s^2 (closed form %.6g, error %.2e); angular %.6g rad/s^2 "
-              "(error %.2e)\n",
-              slope_v, expected, relative_error(slope_v, expected), slope_w,
-              relative_error(slope_w, expected / R));
+  std::printf(
+      "deceleration %.6g m/s^2 (closed form %.6g, error %.2e); angular %.6g rad/s^2 "
+      "(error %.2e)\n",
+      slope_v, expected, relative_error(slope_v, expected), slope_w,
+      relative_error(slope_w, expected / R));
   EXPECT_LT(relative_error(slope_v, expected), 0.01) << slope_v << " vs " << expected;
   EXPECT_LT(relative_error(slope_w, expected / R), 0.01) << slope_w << " vs " << expected / R;
   EXPECT_GT(sim.particles().vx[0], 0.0);  // still rolling at the end of the window
+  // The kinetic energy lost went into rolling (plastic) work: the balance closes.
+  const EnergyBudget& e = sim.energy();
+  std::printf("energy: kinetic %.6g J, rolling and sliding work %.6g J, balance error %.2e\n",
+              e.kinetic, e.friction, e.balance_error());
+  EXPECT_GT(e.friction, 0.5 * e.initial);
+  EXPECT_LT(std::abs(e.balance_error()), 0.01);
 }
 
 }  // namespace
