@@ -9,6 +9,7 @@
 
 #include "dem/contact/parallel_bond.h"
 #include "dem/core/simulation.h"
+#include "dem/packing/box_sample.h"
 #include "dem/packing/drilling.h"
 #include "dem/packing/radius_expansion.h"
 #include "dem/packing/size_distribution.h"
@@ -145,6 +146,23 @@ TEST(RadiusExpansion, HollowCylinderKeepsTheHoleFree) {
       consolidate_cylinder(sim, r.walls, 1.0e5, 1.0e5, 0.01, 0.01, 200000);
   EXPECT_TRUE(c.converged);
   EXPECT_NEAR(c.inner_stress, 1.0e5, 1.0e3);
+}
+
+TEST(RadiusExpansion, BoxReachesItsPorosityAndTakesThreeUnequalStresses) {
+  Simulation sim;
+  soft_contacts(sim);
+  RadiusExpansionParameters q = small_cylinder();
+  q.vessel.shape = VesselShape::box;
+  q.vessel.lower = {0, 0, 0};
+  q.vessel.upper = {6e-3, 7e-3, 8e-3};
+  const PackingResult r = pack_by_radius_expansion(sim, q);
+  EXPECT_TRUE(r.target_reached) << r.message;
+  const ConsolidationResult c =
+      consolidate_box(sim, r.walls.first, {1.0e5, 1.5e5, 2.0e5}, 0.01, 0.01, 200000);
+  ASSERT_TRUE(c.converged);
+  EXPECT_NEAR(c.wall_stress[0], 1.0e5, 1.0e3);
+  EXPECT_NEAR(c.wall_stress[3], 1.5e5, 1.5e3);
+  EXPECT_NEAR(c.wall_stress[5], 2.0e5, 2.0e3);
 }
 
 TEST(RadiusExpansion, AnUnreachablePorosityIsReportedWithWhatWasReached) {
