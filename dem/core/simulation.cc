@@ -335,24 +335,35 @@ void Simulation::compute_forces() {
   for (auto& s : sums_)
     s = ThreadSums{};
   if (energy_on_) {
-    if (contact_.law == ContactLaw::linear)
-      compute_pair_forces<ContactLaw::linear, true>();
-    else
-      compute_pair_forces<ContactLaw::hertz_mindlin, true>();
+    compute_pair_forces<true>();
     compute_bond_forces<true>();
     compute_wall_forces<true>();
   } else {
-    if (contact_.law == ContactLaw::linear)
-      compute_pair_forces<ContactLaw::linear, false>();
-    else
-      compute_pair_forces<ContactLaw::hertz_mindlin, false>();
+    compute_pair_forces<false>();
     compute_bond_forces<false>();
     compute_wall_forces<false>();
   }
 }
 
-template <ContactLaw L, bool kEnergy>
+template <bool kEnergy>
 void Simulation::compute_pair_forces() {
+  // Rolling resistance is a template parameter too, so that the default loop carries none of it.
+  const bool linear = contact_.law == ContactLaw::linear;
+  if (contact_.rolling_resistance) {
+    if (linear)
+      pair_force_loop<ContactLaw::linear, kEnergy, true>();
+    else
+      pair_force_loop<ContactLaw::hertz_mindlin, kEnergy, true>();
+  } else {
+    if (linear)
+      pair_force_loop<ContactLaw::linear, kEnergy, false>();
+    else
+      pair_force_loop<ContactLaw::hertz_mindlin, kEnergy, false>();
+  }
+}
+
+template <ContactLaw L, bool kEnergy, bool kRolling>
+void Simulation::pair_force_loop() {
   ParticleSystem& p = particles_;
   const std::size_t n = p.size();
   std::vector<NeighborBlock>& blocks = neighbors_.blocks();
@@ -386,7 +397,6 @@ void Simulation::compute_pair_forces() {
   const double* kp = p.stiffness.data();
   const double* inv_inertia = p.inv_inertia.data();
   const Domain& domain = domain_;
-  const bool roll = contact_.rolling_resistance;
   const double mu_r = contact_.rolling_friction;
   const double eta_r = contact_.rolling_damping;
 
@@ -409,7 +419,7 @@ void Simulation::compute_pair_forces() {
       const std::uint8_t* shift = blk.shift.data();
       Vec3* shear = blk.shear.data();
       // Rolling histories exist once the list was built with rolling resistance on (setup()).
-      const bool roll_block = roll && !blk.rolling.empty();
+      const bool roll_block = kRolling && !blk.rolling.empty();
       Vec3* rolling = blk.rolling.data();
       for (std::size_t li = 0; li < blk.end - blk.begin; ++li) {
         const std::size_t i = blk.begin + li;

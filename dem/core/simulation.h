@@ -145,8 +145,10 @@ class Simulation : public Checkpointable {
       const std::function<void(std::size_t, const Vec3&, const Vec3&)>& f) const;
 
  private:
-  template <ContactLaw L, bool kEnergy>
+  template <bool kEnergy>
   void compute_pair_forces();
+  template <ContactLaw L, bool kEnergy, bool kRolling>
+  void pair_force_loop();
   template <bool kEnergy>
   void compute_bond_forces();
   template <bool kEnergy>
