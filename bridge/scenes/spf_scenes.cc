@@ -329,6 +329,7 @@ EquilibriumResult equilibrate(dem::Simulation& sim, dem::SandProduction& product
 /// around each ring: the sector's tensor is rotated to the polar frame at its middle angle.
 struct Profile {
   std::vector<double> r, sigma_r, sigma_theta, porosity, pressure;
+  std::vector<double> pressure_gradient;  ///< dp/dr at the ring (Pa/m)
   std::vector<std::size_t> particles;
 };
 
@@ -368,10 +369,9 @@ Profile measure_profile(dem::Simulation& sim, const dem::VesselWalls& walls, Sam
     p.sigma_theta.push_back(st / t.profile_sectors);
     p.porosity.push_back(phi / t.profile_sectors);
     p.particles.push_back(n);
-    p.pressure.push_back(
-        flow ? flow->grid().interpolate(flow->pressure(),
-                                        {f.axis_x + rm, f.axis_y, f.bottom + 0.5 * f.height})
-             : 0.0);
+    const dem::Vec3 at{f.axis_x + rm, f.axis_y, f.bottom + 0.5 * f.height};
+    p.pressure.push_back(flow ? flow->grid().interpolate(flow->pressure(), at) : 0.0);
+    p.pressure_gradient.push_back(flow ? flow->grid().gradient(flow->pressure(), at).x : 0.0);
   }
   return p;
 }
@@ -395,16 +395,18 @@ struct ProfileComparison {
   double plastic_radius_dem = 0.0, plastic_radius_risnes = 0.0;
   double elastic_sigma_theta_max_error = 0.0;  ///< relative, rings beyond the Risnes R_c
   double elastic_sigma_theta_mean_error = 0.0;
-  /// Equilibrium of half the ring, a closed form for any material: the hoop force through a
-  /// radial cut equals sigma_r(R_0) R_0 - sigma_r(R_i) R_i (total stresses). Relative error of
-  /// the measured profile; negative when the rings do not span the whole wall.
+  /// Equilibrium of half the ring, a closed form for any material: in compression-positive
+  /// effective stresses with the seepage body force (1 - n) grad p of Eq. 3.18 per unit volume,
+  /// integral sigma'_theta dr = R_0 sigma'_r(R_0) - R_i sigma'_r(R_i)
+  ///                            + integral r (1 - n) dp/dr dr,
+  /// with sigma'_r(R_i) = 0 on the open hole. Relative error of the measured profile; negative
+  /// when the rings do not span the whole wall.
   double hoop_force_balance_error = -1.0;
 };
 
-/// What the walls impose, for the hoop force balance: total radial stress at both radii.
+/// What the outer wall imposes, for the hoop force balance.
 struct RadialLoads {
-  double outer_total = 0.0;  ///< servo wall stress + P_0 (Pa)
-  double inner_total = 0.0;  ///< well pressure P_i (Pa)
+  double outer_effective = 0.0;  ///< servo wall stress (Pa)
   double inner_radius = 0.0, outer_radius = 0.0;
 };
 
@@ -448,11 +450,11 @@ ProfileComparison report_profile(RunContext& context, const std::string& name,
     c.elastic_sigma_theta_mean_error /= static_cast<double>(n_elastic);
   if (loads) {
     const double dr = (loads->outer_radius - loads->inner_radius) / static_cast<double>(p.r.size());
-    double hoop = 0.0;
-    for (std::size_t k = 0; k < p.r.size(); ++k)
-      hoop += (p.sigma_theta[k] + p.pressure[k]) * dr;
-    const double exact =
-        loads->outer_total * loads->outer_radius - loads->inner_total * loads->inner_radius;
+    double hoop = 0.0, exact = loads->outer_effective * loads->outer_radius;
+    for (std::size_t k = 0; k < p.r.size(); ++k) {
+      hoop += p.sigma_theta[k] * dr;
+      exact += p.r[k] * (1.0 - p.porosity[k]) * p.pressure_gradient[k] * dr;
+    }
     c.hoop_force_balance_error = std::abs(hoop - exact) / std::abs(exact);
   }
   context.write_csv(name + ".csv", table);
@@ -567,18 +569,17 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
     dry_reference.emplace(in);
   }
   // The hoop force balance needs rings from the hole to the outer wall of a cylinder.
-  const auto radial_loads = [&](double outer_pressure, double well_pressure) {
+  const auto radial_loads = [&] {
     std::optional<RadialLoads> loads;
     if (isotropic_cylinder && t.profile_margin == 0.0) {
       const dem::Wall& outer = sim.walls()[walls.outer];
-      loads =
-          RadialLoads{outer.stress() + outer_pressure, well_pressure, t.well_radius, outer.radius};
+      loads = RadialLoads{outer.stress(), t.well_radius, outer.radius};
     }
     return loads;
   };
-  const ProfileComparison dry_cmp = report_profile(
-      context, "profile_dry", "Stresses around the hole, dry",
-      measure_profile(sim, walls, frame, t, nullptr), dry_reference, radial_loads(0.0, 0.0));
+  const ProfileComparison dry_cmp =
+      report_profile(context, "profile_dry", "Stresses around the hole, dry",
+                     measure_profile(sim, walls, frame, t, nullptr), dry_reference, radial_loads());
   res["dry"] = to_json(dry_cmp, isotropic_cylinder);
   res["dry"]["equilibrium_converged"] = dry.converged;
   res["dry"]["bond_breaks_tension"] = dry_breaks.tension;
@@ -605,12 +606,12 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
       dem_seconds += r.dem_seconds;
       update_seconds += r.update_seconds;
       iterations.rows.push_back({static_cast<double>(iterations.rows.size() + 1), sim.time(),
-                                 -r.fluxes.well, r.change.max(), production.cumulative_mass(),
+                                 r.fluxes.well, r.change.max(), production.cumulative_mass(),
                                  r.flow_seconds, r.dem_seconds, r.update_seconds, p0, sH});
     };
     t0 = std::chrono::steady_clock::now();
     bool converged = false;
-    double outer_pressure = scene.flow.outer_pressure;
+
     if (scene.schedule) {
       spf::LoadingSchedule schedule(*scene.schedule, sim.time(), production.cumulative_mass());
       auto progress = context.progress("loading schedule", "steps",
@@ -619,7 +620,7 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
         const spf::LoadStep step = schedule.current();
         set_lateral_targets(sim, walls, step.sigma_H, step.sigma_h);
         flow.set_outer_pressure(step.outer_pressure);
-        outer_pressure = step.outer_pressure;
+
         const spf::IterationReport r = cycle.iterate();
         record(r, step.outer_pressure, step.sigma_H);
         if (schedule.record(sim.time(), production.cumulative_mass()))
@@ -674,10 +675,9 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
       in.inner_pressure = scene.flow.well_pressure;
       flow_reference.emplace(in);
     }
-    const ProfileComparison flow_cmp =
-        report_profile(context, "profile_flow", "Stresses around the hole, with flow",
-                       measure_profile(sim, walls, frame, t, &flow), flow_reference,
-                       radial_loads(outer_pressure, scene.flow.well_pressure));
+    const ProfileComparison flow_cmp = report_profile(
+        context, "profile_flow", "Stresses around the hole, with flow",
+        measure_profile(sim, walls, frame, t, &flow), flow_reference, radial_loads());
     res["with_flow"] = to_json(flow_cmp, flow_reference.has_value());
     const BreakCounts final_breaks = write_breakout_map(
         context, "breakout_final", "Bond breaks after flow (red tension, blue shear)", sim.bonds(),
