@@ -1,8 +1,11 @@
 #include "fem/biot_solver.h"
 
 #include <deal.II/base/function.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/mpi.h>
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/distributed/tria.h>
 #include <deal.II/dofs/dof_handler.h>
 #include <deal.II/dofs/dof_renumbering.h>
 #include <deal.II/dofs/dof_tools.h>
@@ -16,14 +19,16 @@
 #include <deal.II/grid/manifold_lib.h>
 #include <deal.II/grid/tria.h>
 #include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/block_sparsity_pattern.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/solver_gmres.h>
-#include <deal.II/lac/sparse_direct.h>
-#include <deal.II/lac/sparse_matrix.h>
-#include <deal.II/lac/sparsity_pattern.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/lac/trilinos_block_sparse_matrix.h>
 #include <deal.II/lac/trilinos_precondition.h>
+#include <deal.II/lac/trilinos_solver.h>
 #include <deal.II/lac/trilinos_sparse_matrix.h>
+#include <deal.II/lac/trilinos_vector.h>
 #include <deal.II/lac/vector.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/data_postprocessor.h>
@@ -31,6 +36,8 @@
 
 #include <Epetra_MultiVector.h>
 #include <mpi.h>
+#include <p4est.h>
+#include <sc.h>
 #include <Teuchos_ParameterList.hpp>
 
 #include <algorithm>
@@ -89,13 +96,16 @@ std::array<double, 3> to_array(const Point<dim>& p) {
   return a;
 }
 
-/// Trilinos needs MPI. A program that did not initialise it (a test, a serial tool) gets it
-/// initialised here and finalised at exit.
+/// Trilinos and p4est need MPI. A program that did not initialise it (a test, a serial tool) gets
+/// MPI and p4est initialised here and MPI finalised at exit. (deal.II's MPI_InitFinalize is not
+/// used as a function static: its destructor would run after deal.II's own vector pools are gone.)
 void ensure_mpi_initialized() {
   int initialized = 0;
   MPI_Initialized(&initialized);
   if (!initialized) {
     MPI_Init(nullptr, nullptr);
+    sc_init(MPI_COMM_WORLD, 0, 0, nullptr, SC_LP_SILENT);
+    p4est_init(nullptr, SC_LP_SILENT);
     std::atexit([] {
       int finalized = 0;
       MPI_Finalized(&finalized);
@@ -106,88 +116,95 @@ void ensure_mpi_initialized() {
   }
 }
 
-/// Copies rows and columns [begin, end) of m into a new matrix.
-void extract_block(const SparseMatrix<double>& m, types::global_dof_index begin,
-                   types::global_dof_index end, SparsityPattern& sp, SparseMatrix<double>& out) {
-  const auto n = end - begin;
-  DynamicSparsityPattern dsp(n, n);
-  for (auto i = begin; i < end; ++i) {
-    for (auto it = m.begin(i); it != m.end(i); ++it) {
-      if (it->column() >= begin && it->column() < end) {
-        dsp.add(i - begin, it->column() - begin);
-      }
-    }
-  }
-  sp.copy_from(dsp);
-  out.reinit(sp);
-  for (auto i = begin; i < end; ++i) {
-    for (auto it = m.begin(i); it != m.end(i); ++it) {
-      if (it->column() >= begin && it->column() < end) {
-        out.set(i - begin, it->column() - begin, it->value());
-      }
-    }
-  }
+using TrilinosVector = TrilinosWrappers::MPI::Vector;
+
+/// Locally owned entries of a Trilinos vector, in the order of their global indices: with the
+/// component-wise numbering, first this rank's displacement dofs, then its pressure dofs.
+double* local_values(TrilinosVector& v) {
+  return v.begin();
+}
+const double* local_values(const TrilinosVector& v) {
+  return v.begin();
 }
 
 /// D A D for the Krylov solver: the scaled system has O(1) rows in both equations.
 class ScaledOperator {
  public:
-  ScaledOperator(const SparseMatrix<double>& a, const Vector<double>& d) : a_(a), d_(d) {}
-  void vmult(Vector<double>& dst, const Vector<double>& src) const {
-    Vector<double> tmp(src);
+  ScaledOperator(const TrilinosWrappers::SparseMatrix& a, const TrilinosVector& d) : a_(a), d_(d) {}
+  void vmult(TrilinosVector& dst, const TrilinosVector& src) const {
+    TrilinosVector tmp(src);
     tmp.scale(d_);
     a_.vmult(dst, tmp);
     dst.scale(d_);
   }
 
  private:
-  const SparseMatrix<double>& a_;
-  const Vector<double>& d_;
+  const TrilinosWrappers::SparseMatrix& a_;
+  const TrilinosVector& d_;
 };
 
 /// (D P D)^(-1) with the block upper triangular P = [A_uu  A_up; 0  S]: one AMG cycle on the
 /// elastic block A_uu and one on the fixed-stress approximation S of the (positive) Schur
 /// complement. With exact block solves, P^(-1) K differs from the identity only through S minus
 /// the true Schur complement, so the Krylov count does not grow with the mesh once the AMG cycles
-/// are mesh independent.
+/// are mesh independent. All work is on locally owned entries; the product with A_up goes
+/// through the distributed system matrix.
 class BlockPreconditioner {
  public:
-  BlockPreconditioner(const SparseMatrix<double>& system,
+  BlockPreconditioner(const TrilinosWrappers::SparseMatrix& system,
                       const TrilinosWrappers::PreconditionAMG& amg_u,
-                      const TrilinosWrappers::PreconditionAMG& amg_p, std::size_t n_u,
-                      const Vector<double>& d)
-      : system_(system), amg_u_(amg_u), amg_p_(amg_p), n_u_(n_u), d_(d) {}
-  void vmult(Vector<double>& dst, const Vector<double>& src) const {
-    const std::size_t n = src.size(), n_p = n - n_u_;
-    Vector<double> su(n_u_), sp(n_p), yu(n_u_), yp(n_p);
-    for (std::size_t i = 0; i < n_p; ++i) {
-      sp[i] = src[n_u_ + i] / d_[n_u_ + i];
+                      const TrilinosWrappers::PreconditionAMG& amg_p,
+                      const std::vector<IndexSet>& owned_blocks, const TrilinosVector& d,
+                      MPI_Comm comm)
+      : system_(system),
+        amg_u_(amg_u),
+        amg_p_(amg_p),
+        owned_blocks_(owned_blocks),
+        d_(d),
+        comm_(comm) {}
+  void vmult(TrilinosVector& dst, const TrilinosVector& src) const {
+    const std::size_t n_u = owned_blocks_[0].n_elements(), n_p = owned_blocks_[1].n_elements();
+    TrilinosVector su(owned_blocks_[0], comm_), yu(owned_blocks_[0], comm_);
+    TrilinosVector sp(owned_blocks_[1], comm_), yp(owned_blocks_[1], comm_);
+    TrilinosVector x(src), ax(src);
+    const double* s = local_values(src);
+    const double* d = local_values(d_);
+    double* sp_v = local_values(sp);
+    for (std::size_t k = 0; k < n_p; ++k) {
+      sp_v[k] = s[n_u + k] / d[n_u + k];
     }
     amg_p_.vmult(yp, sp);
-    // r_u - A_up y_p, with A_up applied through the full system matrix.
-    Vector<double> x(n), ax(n);
-    for (std::size_t i = 0; i < n_p; ++i) {
-      x[n_u_ + i] = yp[i];
+    // r_u - A_up y_p.
+    x = 0.0;
+    double* x_v = local_values(x);
+    const double* yp_v = local_values(yp);
+    for (std::size_t k = 0; k < n_p; ++k) {
+      x_v[n_u + k] = yp_v[k];
     }
     system_.vmult(ax, x);
-    for (std::size_t i = 0; i < n_u_; ++i) {
-      su[i] = src[i] / d_[i] - ax[i];
+    const double* ax_v = local_values(ax);
+    double* su_v = local_values(su);
+    for (std::size_t k = 0; k < n_u; ++k) {
+      su_v[k] = s[k] / d[k] - ax_v[k];
     }
     amg_u_.vmult(yu, su);
-    for (std::size_t i = 0; i < n_u_; ++i) {
-      dst[i] = yu[i] / d_[i];
+    const double* yu_v = local_values(yu);
+    double* out = local_values(dst);
+    for (std::size_t k = 0; k < n_u; ++k) {
+      out[k] = yu_v[k] / d[k];
     }
-    for (std::size_t i = 0; i < n_p; ++i) {
-      dst[n_u_ + i] = yp[i] / d_[n_u_ + i];
+    for (std::size_t k = 0; k < n_p; ++k) {
+      out[n_u + k] = yp_v[k] / d[n_u + k];
     }
   }
 
  private:
-  const SparseMatrix<double>& system_;
+  const TrilinosWrappers::SparseMatrix& system_;
   const TrilinosWrappers::PreconditionAMG& amg_u_;
   const TrilinosWrappers::PreconditionAMG& amg_p_;
-  std::size_t n_u_;
-  const Vector<double>& d_;
+  const std::vector<IndexSet>& owned_blocks_;
+  const TrilinosVector& d_;
+  MPI_Comm comm_;
 };
 
 /// Radial node positions from r_in to r_out.
@@ -466,33 +483,37 @@ class StressPostprocessor : public DataPostprocessor<dim> {
 template <int dim>
 struct BiotSolver<dim>::Impl {
   BiotParameters prm;
-  Triangulation<dim> tria;
+  MPI_Comm comm = MPI_COMM_WORLD;
+  parallel::distributed::Triangulation<dim> tria{MPI_COMM_WORLD};
   std::unique_ptr<MappingQ<dim>> mapping;
   std::unique_ptr<FESystem<dim>> fe;
   DoFHandler<dim> dof_handler;
   unsigned int degree_u = 2;
-  std::size_t n_u = 0;
+  std::size_t n_u = 0;  ///< displacement dofs (global); they are numbered before the pressure
+  IndexSet owned, relevant;
+  std::vector<IndexSet> owned_blocks, relevant_blocks;  ///< displacement, pressure
   AffineConstraints<double> constraints;
-  SparsityPattern sparsity;
-  SparseMatrix<double> matrix;
-  Vector<double> rhs, solution, old_solution;
-  SparseDirectUMFPACK direct;
-  SparseMatrix<double> precond_matrix;  ///< iterative: block diagonal [A 0; 0 S]
+  TrilinosWrappers::SparseMatrix matrix;
+  TrilinosVector rhs;
+  TrilinosVector owned_solution;          ///< locally owned entries of the solution
+  TrilinosVector solution, old_solution;  ///< ghosted: locally relevant entries, for evaluation
+  SolverControl direct_control;
+  std::unique_ptr<TrilinosWrappers::SolverDirect> direct;
+  TrilinosWrappers::BlockSparseMatrix precond_matrix;  ///< iterative: [A 0; 0 S]
   std::unique_ptr<TrilinosWrappers::PreconditionAMG> amg_u, amg_p;
-  SparsityPattern sparsity_u, sparsity_p;
-  SparseMatrix<double> block_u, block_p;                  ///< diagonal blocks of precond_matrix
-  TrilinosWrappers::SparseMatrix trilinos_u, trilinos_p;  ///< the same, for the AMG set-up
-  std::vector<double> rigid_body_modes;  ///< near null space of A_uu, mode-major, n_u each
-  Vector<double> scaling;                ///< D = diag(P)^(-1/2), balances the two equations
+  std::vector<double> rigid_body_modes;  ///< near null space of A_uu, mode-major, owned rows
+  TrilinosVector scaling;                ///< D = diag(P)^(-1/2), balances the two equations
   SolveStatistics stats;
   bool factorized = false;
   std::array<double, 3> matrix_key{{-1.0, -1.0, -1.0}};
-  /// Rigid platens: master dof and the normal force on it.
+  /// Rigid platens: master dof and the normal force on it (on the rank that owns the master).
   std::vector<std::pair<types::global_dof_index, double>> platen_forces;
-  Vector<double> point_force_rhs;  ///< empty when no point forces are set
+  /// Point forces on this rank's cells: the cell's dofs and the load on each.
+  std::vector<std::pair<std::vector<types::global_dof_index>, Vector<double>>> point_loads;
   double time = 0.0;
   double last_dt = 0.0;  ///< 0 after a steady or undrained solve
-  /// Plasticity: tau = C : eps_p at every quadrature point (cell-major), committed and current.
+  /// Plasticity: tau = C : eps_p at every quadrature point (cell-major, indexed by the local
+  /// active cell index; only locally owned cells are kept current), committed and current.
   unsigned int n_q_cell = 0;
   std::vector<Voigt> tau_committed, tau_iter;
   unsigned int last_iterations = 0;
@@ -506,6 +527,15 @@ struct BiotSolver<dim>::Impl {
   void solve_linear();
   void initialize_elasticity_amg();
   void step(double c_storage, double c_coupling, double c_flow);
+  /// This rank's locally owned cell that contains x and the reference coordinates of x in it, or
+  /// an end iterator when the point is not in a cell this rank owns.
+  std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>> locate(
+      const Point<dim>& x) const;
+  /// For every point the rank that evaluates it: the lowest rank owning a cell around it.
+  /// Throws std::out_of_range on every rank if a point lies in no cell.
+  std::vector<unsigned int> point_owners(const std::vector<Point<dim>>& points,
+                                         const char* what) const;
+  unsigned int rank() const { return Utilities::MPI::this_mpi_process(comm); }
 };
 
 template <int dim>
@@ -517,21 +547,29 @@ void BiotSolver<dim>::Impl::setup() {
   dof_handler.reinit(tria);
   dof_handler.distribute_dofs(*fe);
   // No bandwidth renumbering: the displacement dofs of one support point stay consecutive, as
-  // the elasticity AMG expects (initialize_elasticity_amg).
+  // the elasticity AMG expects (initialize_elasticity_amg). Component-wise numbering puts all
+  // displacement dofs before all pressure dofs, each rank owning a contiguous range in each.
   std::vector<unsigned int> block_component(dim + 1, 0);
   block_component[dim] = 1;
   DoFRenumbering::component_wise(dof_handler, block_component);
   const auto per_block = DoFTools::count_dofs_per_fe_block(dof_handler, block_component);
   n_u = per_block[0];
+  const auto n = dof_handler.n_dofs();
+  owned = dof_handler.locally_owned_dofs();
+  DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
+  owned_blocks = {owned.get_view(0, n_u), owned.get_view(n_u, n)};
+  relevant_blocks = {relevant.get_view(0, n_u), relevant.get_view(n_u, n)};
 
-  solution.reinit(dof_handler.n_dofs());
-  old_solution.reinit(dof_handler.n_dofs());
-  rhs.reinit(dof_handler.n_dofs());
-  const FEValuesExtractors::Scalar pressure(dim);
-  const IndexSet p_dofs = DoFTools::extract_dofs(dof_handler, fe->component_mask(pressure));
-  for (const auto i : p_dofs) {
-    solution[i] = prm.initial.pore_pressure;
+  owned_solution.reinit(owned, comm);
+  rhs.reinit(owned, comm);
+  for (const auto i : owned) {
+    if (i >= n_u) {
+      owned_solution[i] = prm.initial.pore_pressure;
+    }
   }
+  owned_solution.compress(VectorOperation::insert);
+  solution.reinit(owned, relevant, comm);
+  solution = owned_solution;
   old_solution = solution;
   n_q_cell = QGauss<dim>(degree_u + 1).size();
   if (prm.material.plasticity) {
@@ -544,6 +582,7 @@ void BiotSolver<dim>::Impl::setup() {
 template <int dim>
 void BiotSolver<dim>::Impl::setup_constraints() {
   constraints.clear();
+  constraints.reinit(relevant);
   const FEValuesExtractors::Vector displacement(0);
   const FEValuesExtractors::Scalar pressure(dim);
   const ComponentMask u_mask = fe->component_mask(displacement);
@@ -583,7 +622,8 @@ void BiotSolver<dim>::Impl::setup_constraints() {
           Functions::ConstantFunction<dim>(values), constraints, p_mask);
     }
   }
-  // Rigid platens last: every normal displacement on the platen follows one master dof.
+  // Rigid platens last: every normal displacement on the platen follows one master dof, the
+  // lowest unconstrained one over all ranks.
   for (const auto& c : prm.boundary.mechanical) {
     if (c.type != MechanicalType::rigid_platen) {
       continue;
@@ -595,29 +635,46 @@ void BiotSolver<dim>::Impl::setup_constraints() {
         dof_handler, ComponentMask(mask), {static_cast<types::boundary_id>(c.boundary)});
     types::global_dof_index master = numbers::invalid_dof_index;
     for (const auto i : dofs) {
-      if (constraints.is_constrained(i)) {
-        continue;
+      if (!constraints.is_constrained(i)) {
+        master = std::min(master, i);
       }
-      if (master == numbers::invalid_dof_index) {
-        master = i;
+    }
+    master = Utilities::MPI::min(master, comm);
+    for (const auto i : dofs) {
+      if (i == master || constraints.is_constrained(i)) {
         continue;
       }
       constraints.add_line(i);
       constraints.add_entry(i, master, 1.0);
     }
-    if (master != numbers::invalid_dof_index) {
+    if (master != numbers::invalid_dof_index && owned.is_element(master)) {
       // Compression positive: the force pushes against the outward normal.
       platen_forces.emplace_back(master, -c.value * normal_sign(c.boundary));
     }
   }
   constraints.close();
 
-  DynamicSparsityPattern dsp(dof_handler.n_dofs());
+  // The factorisation refers to the matrix: release it before the matrix is rebuilt.
+  direct.reset();
+  amg_u.reset();
+  amg_p.reset();
+  DynamicSparsityPattern dsp(relevant);
   DoFTools::make_sparsity_pattern(dof_handler, dsp, constraints, false);
-  sparsity.copy_from(dsp);
-  matrix.reinit(sparsity);
+  SparsityTools::distribute_sparsity_pattern(dsp, owned, comm, relevant);
+  matrix.reinit(owned, owned, dsp, comm);
   if (prm.solver.linear_solver == LinearSolver::iterative) {
-    precond_matrix.reinit(sparsity);
+    // Diagonal blocks only: displacement-displacement and pressure-pressure.
+    Table<2, DoFTools::Coupling> coupling(dim + 1, dim + 1);
+    for (int a = 0; a <= dim; ++a) {
+      for (int b = 0; b <= dim; ++b) {
+        coupling[a][b] = (a < dim) == (b < dim) ? DoFTools::always : DoFTools::none;
+      }
+    }
+    BlockDynamicSparsityPattern bdsp(relevant_blocks);
+    DoFTools::make_sparsity_pattern(dof_handler, coupling, bdsp, constraints, false,
+                                    Utilities::MPI::this_mpi_process(comm));
+    SparsityTools::distribute_sparsity_pattern(bdsp, owned, comm, relevant);
+    precond_matrix.reinit(owned_blocks, bdsp, comm);
   }
   factorized = false;
 }
@@ -671,6 +728,9 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
   const double p0 = prm.initial.pore_pressure;
 
   for (const auto& cell : dof_handler.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) {
+      continue;
+    }
     fe_values.reinit(cell);
     cell_matrix = 0.0;
     cell_precond = 0.0;
@@ -804,13 +864,18 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
       constraints.distribute_local_to_global(cell_rhs, dof_indices, rhs, cell_matrix);
     }
   }
-  for (const auto& [dof, force] : platen_forces) {
-    rhs[dof] += force;
+  for (const auto& [dofs, load] : point_loads) {
+    constraints.distribute_local_to_global(load, dofs, rhs);
   }
-  if (point_force_rhs.size() == rhs.size()) {
-    Vector<double> f(point_force_rhs);
-    constraints.condense(f);
-    rhs += f;
+  for (const auto& [dof, force] : platen_forces) {
+    rhs(dof) += force;
+  }
+  rhs.compress(VectorOperation::add);
+  if (assemble_matrix) {
+    matrix.compress(VectorOperation::add);
+    if (iterative) {
+      precond_matrix.compress(VectorOperation::add);
+    }
   }
   if (assemble_matrix) {
     matrix_key = key;
@@ -828,19 +893,22 @@ void BiotSolver<dim>::Impl::initialize_elasticity_amg() {
   // then degrades as the mesh is refined. The displacement dofs of one support point are
   // consecutive (x, y[, z]), which "PDE equations" = dim relies on to amalgamate them into nodes.
   const unsigned int n_modes = dim == 2 ? 3 : 6;
-  rigid_body_modes.assign(n_modes * n_u, 0.0);
+  const IndexSet& rows = owned_blocks[0];
+  const std::size_t n_rows = rows.n_elements();
+  rigid_body_modes.assign(n_modes * n_rows, 0.0);
   std::map<types::global_dof_index, Point<dim>> support;
   DoFTools::map_dofs_to_support_points(*mapping, dof_handler, support);
-  std::vector<IndexSet> component_dofs;
   for (int d = 0; d < dim; ++d) {
-    component_dofs.push_back(
-        DoFTools::extract_dofs(dof_handler, fe->component_mask(FEValuesExtractors::Scalar(d))));
-  }
-  for (int d = 0; d < dim; ++d) {
-    for (const auto i : component_dofs[d]) {
+    const IndexSet component =
+        DoFTools::extract_dofs(dof_handler, fe->component_mask(FEValuesExtractors::Scalar(d)));
+    for (const auto i : component) {
+      if (!rows.is_element(i)) {
+        continue;
+      }
+      const std::size_t row = rows.index_within_set(i);
       const Point<dim>& x = support.at(i);
-      rigid_body_modes[d * n_u + i] = 1.0;
-      // Rotation about axis (a, b): u_a = -x_b, u_b = x_a.
+      rigid_body_modes[d * n_rows + row] = 1.0;
+      // Rotation about the axis normal to the plane (a, b): u_a = -x_b, u_b = x_a.
       const int pairs[3][2] = {{0, 1}, {1, 2}, {0, 2}};
       const unsigned int n_rot = dim == 2 ? 1 : 3;
       for (unsigned int r = 0; r < n_rot; ++r) {
@@ -851,7 +919,7 @@ void BiotSolver<dim>::Impl::initialize_elasticity_amg() {
         } else if (d == b) {
           value = x[a];
         }
-        rigid_body_modes[(dim + r) * n_u + i] = value;
+        rigid_body_modes[(dim + r) * n_rows + row] = value;
       }
     }
   }
@@ -865,63 +933,70 @@ void BiotSolver<dim>::Impl::initialize_elasticity_amg() {
   data.aggregation_threshold = 0.0;
   Teuchos::ParameterList list;
   std::unique_ptr<Epetra_MultiVector> unused_modes;
-  data.set_parameters(list, unused_modes, trilinos_u);
+  data.set_parameters(list, unused_modes, precond_matrix.block(0, 0));
   list.set("PDE equations", dim);
   list.set("null space: type", "pre-computed");
   list.set("null space: dimension", static_cast<int>(n_modes));
   list.set("null space: vectors", rigid_body_modes.data());
   amg_u = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-  amg_u->initialize(trilinos_u, list);
+  amg_u->initialize(precond_matrix.block(0, 0), list);
 }
 
 template <int dim>
 void BiotSolver<dim>::Impl::solve_linear() {
   const auto t0 = std::chrono::steady_clock::now();
   if (prm.solver.linear_solver == LinearSolver::direct) {
+    // MUMPS through Amesos: works on the distributed matrix; factorised once per matrix.
     if (!factorized) {
-      direct.initialize(matrix);
+      direct.reset();
+      direct = std::make_unique<TrilinosWrappers::SolverDirect>(
+          direct_control, TrilinosWrappers::SolverDirect::AdditionalData(false, "Amesos_Mumps"));
+      direct->initialize(matrix);
       factorized = true;
     }
-    direct.vmult(solution, rhs);
+    direct->solve(owned_solution, rhs);
   } else {
     if (!factorized) {
-      ensure_mpi_initialized();
-      const auto n = dof_handler.n_dofs();
-      scaling.reinit(n);
-      for (types::global_dof_index i = 0; i < n; ++i) {
-        scaling[i] = 1.0 / std::sqrt(std::abs(precond_matrix.diag_element(i)));
+      scaling.reinit(owned, comm);
+      double* d = local_values(scaling);
+      std::size_t k = 0;
+      for (const auto i : owned) {
+        const double diag = i < n_u ? precond_matrix.block(0, 0).diag_element(i)
+                                    : precond_matrix.block(1, 1).diag_element(i - n_u);
+        d[k++] = 1.0 / std::sqrt(std::abs(diag));
       }
-      extract_block(precond_matrix, 0, n_u, sparsity_u, block_u);
-      extract_block(precond_matrix, n_u, n, sparsity_p, block_p);
-      trilinos_u.reinit(block_u);
-      trilinos_p.reinit(block_p);
       initialize_elasticity_amg();
       TrilinosWrappers::PreconditionAMG::AdditionalData data_p;
       data_p.elliptic = true;
       data_p.smoother_sweeps = 2;
       data_p.aggregation_threshold = 0.02;
       amg_p = std::make_unique<TrilinosWrappers::PreconditionAMG>();
-      amg_p->initialize(trilinos_p, data_p);
+      amg_p->initialize(precond_matrix.block(1, 1), data_p);
       factorized = true;
     }
     // Solve (D A D) y = D b, x = D y: the residual of both equations counts equally.
-    Vector<double> b_scaled(rhs), y(solution);
+    TrilinosVector b_scaled(rhs), y(owned_solution);
     b_scaled.scale(scaling);
-    for (std::size_t i = 0; i < y.size(); ++i) {
-      y[i] /= scaling[i];
+    {
+      double* yv = local_values(y);
+      const double* d = local_values(scaling);
+      for (unsigned int k = 0; k < owned.n_elements(); ++k) {
+        yv[k] /= d[k];
+      }
     }
     const ScaledOperator op(matrix, scaling);
-    const BlockPreconditioner prec(matrix, *amg_u, *amg_p, n_u, scaling);
+    const BlockPreconditioner prec(matrix, *amg_u, *amg_p, owned_blocks, scaling, comm);
     SolverControl control(10000, prm.solver.linear_tolerance * b_scaled.l2_norm());
     // Flexible GMRES: the preconditioner contains a matrix product and two AMG cycles, and FGMRES
     // stays correct should any of them vary between applications.
-    SolverFGMRES<Vector<double>> gmres(control, SolverFGMRES<Vector<double>>::AdditionalData(200));
+    SolverFGMRES<TrilinosVector> gmres(control, SolverFGMRES<TrilinosVector>::AdditionalData(200));
     gmres.solve(op, y, b_scaled, prec);
     y.scale(scaling);
-    solution = y;
+    owned_solution = y;
     stats.linear_iterations += control.last_step();
   }
-  constraints.distribute(solution);
+  constraints.distribute(owned_solution);
+  solution = owned_solution;
   stats.solve_seconds +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -937,41 +1012,48 @@ void BiotSolver<dim>::Impl::step(double c_storage, double c_coupling, double c_f
     return;
   }
   // Fixed-point (initial stress) iteration with Aitken relaxation on the displacement block.
-  Vector<double> x = solution, r(solution.size()), r_prev(solution.size());
+  // Sums over the displacement entries run over this rank's share and are added over ranks.
+  const std::size_t n_u_owned = owned_blocks[0].n_elements();
+  const TrilinosVector start(owned_solution);
+  TrilinosVector x(owned_solution), r(owned_solution), r_prev(owned_solution);
   double omega = 1.0;
   const auto& s = prm.solver;
   for (unsigned int it = 0; it < s.max_nonlinear_iterations; ++it) {
     solution = x;
     assemble(c_storage, c_coupling, c_flow);
     solve_linear();
-    r = solution;
+    r = owned_solution;
     r -= x;
+    const double* rv = local_values(r);
+    const double* rp = local_values(r_prev);
     if (it > 0) {
-      double num = 0.0, den = 0.0;
-      for (std::size_t i = 0; i < n_u; ++i) {
-        const double d = r[i] - r_prev[i];
-        num += r_prev[i] * d;
-        den += d * d;
+      std::vector<double> sums(2, 0.0);
+      for (std::size_t i = 0; i < n_u_owned; ++i) {
+        const double d = rv[i] - rp[i];
+        sums[0] += rp[i] * d;
+        sums[1] += d * d;
       }
-      if (den > 0.0) {
-        omega = std::clamp(-omega * num / den, 0.05, 5.0);
+      Utilities::MPI::sum(sums, comm, sums);
+      if (sums[1] > 0.0) {
+        omega = std::clamp(-omega * sums[0] / sums[1], 0.05, 5.0);
       }
     }
-    double step_norm = 0.0, total_norm = 0.0;
-    for (std::size_t i = 0; i < solution.size(); ++i) {
-      x[i] += omega * r[i];
+    x.add(omega, r);
+    std::vector<double> norms(2, 0.0);  // step, total
+    const double* xv = local_values(x);
+    const double* sv = local_values(start);
+    for (std::size_t i = 0; i < n_u_owned; ++i) {
+      norms[0] += omega * omega * rv[i] * rv[i];
+      norms[1] += (xv[i] - sv[i]) * (xv[i] - sv[i]);
     }
-    for (std::size_t i = 0; i < n_u; ++i) {
-      step_norm += omega * omega * r[i] * r[i];
-      total_norm += (x[i] - old_solution[i]) * (x[i] - old_solution[i]);
-    }
+    Utilities::MPI::sum(norms, comm, norms);
     r_prev = r;
     last_iterations = it + 1;
-    if (std::sqrt(step_norm) <= s.nonlinear_tolerance * std::sqrt(total_norm) ||
-        total_norm == 0.0) {
+    if (std::sqrt(norms[0]) <= s.nonlinear_tolerance * std::sqrt(norms[1]) || norms[1] == 0.0) {
       // Plastic stress of the accepted iterate.
       solution = x;
       assemble(c_storage, c_coupling, c_flow);
+      owned_solution = x;
       solution = x;
       tau_committed = tau_iter;
       return;
@@ -979,6 +1061,65 @@ void BiotSolver<dim>::Impl::step(double c_storage, double c_coupling, double c_f
   }
   throw std::runtime_error("FEM: Mohr-Coulomb iteration did not converge in " +
                            std::to_string(s.max_nonlinear_iterations) + " iterations");
+}
+
+template <int dim>
+std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>> BiotSolver<dim>::Impl::locate(
+    const Point<dim>& x) const {
+  if (!cache) {
+    cache = std::make_unique<GridTools::Cache<dim>>(tria, *mapping);
+  }
+  const typename DoFHandler<dim>::active_cell_iterator none = dof_handler.end();
+  std::pair<typename Triangulation<dim>::active_cell_iterator, Point<dim>> found;
+  try {
+    found = GridTools::find_active_cell_around_point(*cache, x);
+  } catch (...) {
+    return {none, Point<dim>()};
+  }
+  if (found.first == tria.end() || found.first.state() != IteratorState::valid) {
+    return {none, Point<dim>()};
+  }
+  auto to_dof_cell = [&](const typename Triangulation<dim>::active_cell_iterator& c) {
+    return
+        typename DoFHandler<dim>::active_cell_iterator(&tria, c->level(), c->index(), &dof_handler);
+  };
+  if (found.first->is_locally_owned()) {
+    return {to_dof_cell(found.first), found.second};
+  }
+  // On a face or vertex shared with an owned cell the search may have returned a neighbour.
+  const auto all = GridTools::find_all_active_cells_around_point(
+      *mapping, static_cast<const Triangulation<dim>&>(tria), x, 1e-10, found);
+  for (const auto& [cell, unit] : all) {
+    if (cell->is_locally_owned()) {
+      return {to_dof_cell(cell), unit};
+    }
+  }
+  return {none, Point<dim>()};
+}
+
+template <int dim>
+std::vector<unsigned int> BiotSolver<dim>::Impl::point_owners(const std::vector<Point<dim>>& points,
+                                                              const char* what) const {
+  const unsigned int n_ranks = Utilities::MPI::n_mpi_processes(comm);
+  std::vector<unsigned int> owner(points.size(), n_ranks);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (locate(points[k]).first != dof_handler.end()) {
+      owner[k] = rank();
+    }
+  }
+  Utilities::MPI::min(owner, comm, owner);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (owner[k] == n_ranks) {
+      std::ostringstream msg;
+      msg << what << ": point (";
+      for (int d = 0; d < dim; ++d) {
+        msg << (d ? ", " : "") << points[k][d];
+      }
+      msg << ") m is outside the mesh";
+      throw std::out_of_range(msg.str());
+    }
+  }
+  return owner;
 }
 
 // ---- Public interface -----------------------------------------------------------------------
@@ -1009,24 +1150,33 @@ void BiotSolver<dim>::set_point_forces(const std::vector<std::array<double, 3>>&
     throw std::invalid_argument("BiotSolver::set_point_forces: points and forces differ in size");
   }
   auto& im = *impl_;
-  im.point_force_rhs.reinit(im.dof_handler.n_dofs());
+  std::vector<Point<dim>> x(points.size());
   for (std::size_t k = 0; k < points.size(); ++k) {
-    Point<dim> x, f;
     for (int d = 0; d < dim; ++d) {
-      x[d] = points[k][d];
-      f[d] = forces[k][d];
+      x[k][d] = points[k][d];
     }
-    const double magnitude = f.norm();
-    if (magnitude == 0.0) {
+  }
+  const auto owner = im.point_owners(x, "BiotSolver::set_point_forces");
+  im.point_loads.clear();
+  const FEValuesExtractors::Vector u_ex(0);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (owner[k] != im.rank()) {
       continue;
     }
-    Vector<double> one(im.dof_handler.n_dofs());
-    try {
-      VectorTools::create_point_source_vector(*im.mapping, im.dof_handler, x, f / magnitude, one);
-    } catch (...) {
-      throw std::out_of_range("BiotSolver::set_point_forces: point outside the mesh");
+    Tensor<1, dim> f;
+    for (int d = 0; d < dim; ++d) {
+      f[d] = forces[k][d];
     }
-    im.point_force_rhs.add(magnitude, one);
+    const auto [cell, unit] = im.locate(x[k]);
+    FEValues<dim> fv(*im.mapping, *im.fe, Quadrature<dim>(unit), update_values);
+    fv.reinit(cell);
+    Vector<double> load(im.fe->n_dofs_per_cell());
+    for (unsigned int i = 0; i < load.size(); ++i) {
+      load[i] = f * fv[u_ex].value(i, 0);
+    }
+    std::vector<types::global_dof_index> dofs(load.size());
+    cell->get_dof_indices(dofs);
+    im.point_loads.emplace_back(dofs, load);
   }
 }
 
@@ -1096,31 +1246,28 @@ std::size_t BiotSolver<dim>::n_displacement_dofs() const {
 }
 template <int dim>
 std::size_t BiotSolver<dim>::n_cells() const {
-  return impl_->tria.n_active_cells();
+  return impl_->tria.n_global_active_cells();
 }
 
 template <int dim>
 std::vector<FieldSample> BiotSolver<dim>::evaluate(
     const std::vector<std::array<double, 3>>& points) const {
   auto& im = *impl_;
-  if (!im.cache) {
-    im.cache = std::make_unique<GridTools::Cache<dim>>(im.tria, *im.mapping);
-  }
-  std::vector<FieldSample> out(points.size());
-  typename Triangulation<dim>::active_cell_iterator hint;
+  std::vector<Point<dim>> xs(points.size());
   for (std::size_t k = 0; k < points.size(); ++k) {
-    Point<dim> x;
     for (int d = 0; d < dim; ++d) {
-      x[d] = points[k][d];
+      xs[k][d] = points[k][d];
     }
-    const auto found = GridTools::find_active_cell_around_point(*im.cache, x, hint);
-    if (found.first == im.tria.end() || found.first.state() != IteratorState::valid) {
-      throw std::out_of_range("FEM evaluate: point outside the mesh");
+  }
+  const auto owner = im.point_owners(xs, "FEM evaluate");
+  std::vector<FieldSample> out(points.size());
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    if (owner[k] != im.rank()) {
+      continue;
     }
-    hint = found.first;
-    const typename DoFHandler<dim>::active_cell_iterator cell(
-        &im.tria, found.first->level(), found.first->index(), &im.dof_handler);
-    const Quadrature<dim> unit(found.second);
+    const Point<dim>& x = xs[k];
+    const auto [cell, unit_point] = im.locate(x);
+    const Quadrature<dim> unit(unit_point);
     FEValues<dim> fe_values(*im.mapping, *im.fe, unit, update_values | update_gradients);
     fe_values.reinit(cell);
     std::vector<Vector<double>> values(1, Vector<double>(dim + 1));
@@ -1158,6 +1305,33 @@ std::vector<FieldSample> BiotSolver<dim>::evaluate(
     out[k].yield_function =
         mohr_coulomb_yield(eff_tension, mohr_coulomb_properties(im.prm.material));
   }
+  if (Utilities::MPI::n_mpi_processes(im.comm) == 1) {
+    return out;
+  }
+  // Every rank returns every sample: the owner's values, summed with zeros elsewhere.
+  constexpr std::size_t n_fields = 20;
+  std::vector<double> flat(n_fields * out.size(), 0.0);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    double* f = &flat[n_fields * k];
+    const FieldSample& s = out[k];
+    std::copy(s.displacement.begin(), s.displacement.end(), f);
+    f[3] = s.pressure;
+    std::copy(s.pressure_gradient.begin(), s.pressure_gradient.end(), f + 4);
+    std::copy(s.total_stress.begin(), s.total_stress.end(), f + 7);
+    std::copy(s.effective_stress.begin(), s.effective_stress.end(), f + 13);
+    f[19] = s.yield_function;
+  }
+  Utilities::MPI::sum(flat, im.comm, flat);
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const double* f = &flat[n_fields * k];
+    FieldSample& s = out[k];
+    std::copy(f, f + 3, s.displacement.begin());
+    s.pressure = f[3];
+    std::copy(f + 4, f + 7, s.pressure_gradient.begin());
+    std::copy(f + 7, f + 13, s.total_stress.begin());
+    std::copy(f + 13, f + 19, s.effective_stress.begin());
+    s.yield_function = f[19];
+  }
   return out;
 }
 
@@ -1167,13 +1341,26 @@ void BiotSolver<dim>::pressure_nodes(std::vector<std::array<double, 3>>& points,
   const auto& im = *impl_;
   std::map<types::global_dof_index, Point<dim>> support;
   DoFTools::map_dofs_to_support_points(*im.mapping, im.dof_handler, support);
+  // (dof, x, y, z, p) of this rank's pressure dofs, gathered from all ranks, sorted by dof.
+  std::vector<double> mine;
+  for (const auto& [dof, x] : support) {
+    if (dof >= im.n_u && im.owned.is_element(dof)) {
+      const auto a = to_array(x);
+      mine.insert(mine.end(), {static_cast<double>(dof), a[0], a[1], a[2], im.solution[dof]});
+    }
+  }
+  std::vector<std::array<double, 5>> merged;
+  for (const auto& part : Utilities::MPI::all_gather(im.comm, mine)) {
+    for (std::size_t k = 0; k + 4 < part.size(); k += 5) {
+      merged.push_back({{part[k], part[k + 1], part[k + 2], part[k + 3], part[k + 4]}});
+    }
+  }
+  std::sort(merged.begin(), merged.end(), [](const auto& a, const auto& b) { return a[0] < b[0]; });
   points.clear();
   pressures.clear();
-  for (const auto& [dof, x] : support) {
-    if (dof >= im.n_u) {
-      points.push_back(to_array(x));
-      pressures.push_back(im.solution[dof]);
-    }
+  for (const auto& v : merged) {
+    points.push_back({{v[1], v[2], v[3]}});
+    pressures.push_back(v[4]);
   }
 }
 
@@ -1181,37 +1368,40 @@ template <int dim>
 double BiotSolver<dim>::boundary_flux(BoundaryId boundary) const {
   // Consistent (residual) flux: with w = 1 at the pressure nodes of the boundary and 0 elsewhere,
   // the mass balance gives  int_G q_out w = -int (storage rate) w - int (k/mu) grad p . grad w,
-  // which converges faster than the gradient of p evaluated on the boundary.
+  // which converges faster than the gradient of p evaluated on the boundary. Each rank integrates
+  // over its own cells; the parts are added.
   const auto& im = *impl_;
   const FEValuesExtractors::Vector u_ex(0);
   const FEValuesExtractors::Scalar p_ex(dim);
   const IndexSet dofs = DoFTools::extract_boundary_dofs(
       im.dof_handler, im.fe->component_mask(p_ex), {static_cast<types::boundary_id>(boundary)});
-  Vector<double> weight(im.dof_handler.n_dofs());
-  for (const auto i : dofs) {
-    weight[i] = 1.0;
-  }
   const QGauss<dim> quadrature(im.degree_u + 1);
   FEValues<dim> fv(*im.mapping, *im.fe, quadrature,
                    update_values | update_gradients | update_JxW_values);
   const unsigned int n_q = quadrature.size();
-  std::vector<Tensor<1, dim>> grad_p(n_q), grad_w(n_q);
-  std::vector<double> w(n_q), p_new(n_q), p_old(n_q), div_new(n_q), div_old(n_q);
+  const unsigned int dofs_per_cell = im.fe->n_dofs_per_cell();
+  std::vector<types::global_dof_index> cell_dofs(dofs_per_cell);
+  std::vector<Tensor<1, dim>> grad_p(n_q);
+  std::vector<double> p_new(n_q), p_old(n_q), div_new(n_q), div_old(n_q);
   PoroelasticCoefficients coef;
   evaluate_linear_poroelastic(im.prm.material, n_q, coef);
   const bool transient = im.last_dt > 0.0;
   double flux = 0.0;
   for (const auto& cell : im.dof_handler.active_cell_iterators()) {
-    fv.reinit(cell);
-    fv[p_ex].get_function_values(weight, w);
-    bool touches = false;
-    for (const double v : w) {
-      touches = touches || v != 0.0;
-    }
-    if (!touches) {
+    if (!cell->is_locally_owned()) {
       continue;
     }
-    fv[p_ex].get_function_gradients(weight, grad_w);
+    cell->get_dof_indices(cell_dofs);
+    std::vector<unsigned int> weighted;
+    for (unsigned int i = 0; i < dofs_per_cell; ++i) {
+      if (dofs.is_element(cell_dofs[i])) {
+        weighted.push_back(i);
+      }
+    }
+    if (weighted.empty()) {
+      continue;
+    }
+    fv.reinit(cell);
     fv[p_ex].get_function_gradients(im.solution, grad_p);
     if (transient) {
       fv[p_ex].get_function_values(im.solution, p_new);
@@ -1220,18 +1410,24 @@ double BiotSolver<dim>::boundary_flux(BoundaryId boundary) const {
       fv[u_ex].get_function_divergences(im.old_solution, div_old);
     }
     for (unsigned int q = 0; q < n_q; ++q) {
-      double integrand = -coef.mobility[q] * (grad_p[q] * grad_w[q]);
+      double w = 0.0;
+      Tensor<1, dim> grad_w;
+      for (const unsigned int i : weighted) {
+        w += fv[p_ex].value(i, q);
+        grad_w += fv[p_ex].gradient(i, q);
+      }
+      double integrand = -coef.mobility[q] * (grad_p[q] * grad_w);
       if (transient) {
         integrand -= (coef.inverse_biot_modulus[q] * (p_new[q] - p_old[q]) +
                       coef.biot_coefficient[q] * (div_new[q] - div_old[q])) /
-                     im.last_dt * w[q];
+                     im.last_dt * w;
       }
       flux += integrand * fv.JxW(q);
     }
   }
   // Prescribed flux on other boundaries sharing nodes with this one is not subtracted: named
   // boundaries with flux conditions should not touch the one measured.
-  return flux;
+  return Utilities::MPI::sum(flux, im.comm);
 }
 
 template <int dim>
@@ -1244,8 +1440,11 @@ std::array<double, 3> BiotSolver<dim>::boundary_force(BoundaryId boundary) const
   std::vector<Vector<double>> values(face_quadrature.size(), Vector<double>(dim + 1));
   std::vector<std::vector<Tensor<1, dim>>> grads(face_quadrature.size(),
                                                  std::vector<Tensor<1, dim>>(dim + 1));
-  std::array<double, 3> force{{0.0, 0.0, 0.0}};
+  std::vector<double> force(3, 0.0);
   for (const auto& cell : im.dof_handler.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) {
+      continue;
+    }
     for (const auto f : cell->face_indices()) {
       if (!cell->face(f)->at_boundary() ||
           cell->face(f)->boundary_id() != static_cast<types::boundary_id>(boundary)) {
@@ -1269,7 +1468,8 @@ std::array<double, 3> BiotSolver<dim>::boundary_force(BoundaryId boundary) const
       }
     }
   }
-  return force;
+  Utilities::MPI::sum(force, im.comm, force);
+  return {{force[0], force[1], force[2]}};
 }
 
 template <int dim>
@@ -1279,8 +1479,11 @@ ErrorNorms BiotSolver<dim>::errors(const ExactSolution& exact) const {
   FEValues<dim> fv(*im.mapping, *im.fe, quadrature,
                    update_values | update_quadrature_points | update_JxW_values);
   std::vector<Vector<double>> values(quadrature.size(), Vector<double>(dim + 1));
-  ErrorNorms e;
+  std::vector<double> sq(4, 0.0);  // squared norms, in the order of ErrorNorms
   for (const auto& cell : im.dof_handler.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) {
+      continue;
+    }
     fv.reinit(cell);
     fv.get_function_values(im.solution, values);
     for (unsigned int q = 0; q < quadrature.size(); ++q) {
@@ -1289,26 +1492,28 @@ ErrorNorms BiotSolver<dim>::errors(const ExactSolution& exact) const {
       if (exact.displacement) {
         const auto u = exact.displacement(x);
         for (int d = 0; d < dim; ++d) {
-          e.displacement_l2 += (values[q][d] - u[d]) * (values[q][d] - u[d]) * w;
-          e.displacement_l2_exact += u[d] * u[d] * w;
+          sq[0] += (values[q][d] - u[d]) * (values[q][d] - u[d]) * w;
+          sq[1] += u[d] * u[d] * w;
         }
       }
       if (exact.pressure) {
         const double p = exact.pressure(x);
-        e.pressure_l2 += (values[q][dim] - p) * (values[q][dim] - p) * w;
-        e.pressure_l2_exact += p * p * w;
+        sq[2] += (values[q][dim] - p) * (values[q][dim] - p) * w;
+        sq[3] += p * p * w;
       }
     }
   }
-  e.displacement_l2 = std::sqrt(e.displacement_l2);
-  e.displacement_l2_exact = std::sqrt(e.displacement_l2_exact);
-  e.pressure_l2 = std::sqrt(e.pressure_l2);
-  e.pressure_l2_exact = std::sqrt(e.pressure_l2_exact);
+  Utilities::MPI::sum(sq, im.comm, sq);
+  ErrorNorms e;
+  e.displacement_l2 = std::sqrt(sq[0]);
+  e.displacement_l2_exact = std::sqrt(sq[1]);
+  e.pressure_l2 = std::sqrt(sq[2]);
+  e.pressure_l2_exact = std::sqrt(sq[3]);
   return e;
 }
 
 template <int dim>
-std::string BiotSolver<dim>::vtu() const {
+std::string BiotSolver<dim>::output(const std::string& record_basename) const {
   const auto& im = *impl_;
   DataOut<dim> data_out;
   data_out.attach_dof_handler(im.dof_handler);
@@ -1343,8 +1548,36 @@ std::string BiotSolver<dim>::vtu() const {
   data_out.add_data_vector(im.solution, stress);
   data_out.build_patches(*im.mapping, im.degree_u, DataOut<dim>::curved_inner_cells);
   std::ostringstream out;
-  data_out.write_vtu(out);
+  if (record_basename.empty()) {
+    data_out.write_vtu(out);
+  } else {
+    std::vector<std::string> pieces;
+    for (unsigned int r = 0; r < n_ranks(); ++r) {
+      pieces.push_back(record_basename + "." + std::to_string(r) + ".vtu");
+    }
+    data_out.write_pvtu_record(out, pieces);
+  }
   return out.str();
+}
+
+template <int dim>
+std::string BiotSolver<dim>::vtu() const {
+  return output("");
+}
+
+template <int dim>
+std::string BiotSolver<dim>::pvtu(const std::string& basename) const {
+  return output(basename);
+}
+
+template <int dim>
+unsigned int BiotSolver<dim>::n_ranks() const {
+  return Utilities::MPI::n_mpi_processes(impl_->comm);
+}
+
+template <int dim>
+unsigned int BiotSolver<dim>::rank() const {
+  return impl_->rank();
 }
 
 template <int dim>
@@ -1359,7 +1592,11 @@ void BiotSolver<dim>::plastic_points(std::vector<std::array<double, 3>>& points,
   const QGauss<dim> quadrature(im.degree_u + 1);
   FEValues<dim> fv(*im.mapping, *im.fe, quadrature, update_quadrature_points);
   const double two_g = 2.0 * im.prm.material.shear_modulus();
+  std::vector<double> mine;  // x, y, z, |eps_p| of this rank's quadrature points
   for (const auto& cell : im.dof_handler.active_cell_iterators()) {
+    if (!cell->is_locally_owned()) {
+      continue;
+    }
     fv.reinit(cell);
     for (unsigned int q = 0; q < quadrature.size(); ++q) {
       const Voigt& t = im.tau_committed[cell->active_cell_index() * im.n_q_cell + q];
@@ -1367,8 +1604,14 @@ void BiotSolver<dim>::plastic_points(std::vector<std::array<double, 3>>& points,
       for (int k = 0; k < 6; ++k) {
         norm += t[k] * t[k] * (k < 3 ? 1.0 : 2.0);
       }
-      points.push_back(to_array(fv.quadrature_point(q)));
-      plastic_strain.push_back(std::sqrt(norm) / two_g);
+      const auto x = to_array(fv.quadrature_point(q));
+      mine.insert(mine.end(), {x[0], x[1], x[2], std::sqrt(norm) / two_g});
+    }
+  }
+  for (const auto& part : Utilities::MPI::all_gather(im.comm, mine)) {
+    for (std::size_t k = 0; k + 3 < part.size(); k += 4) {
+      points.push_back({{part[k], part[k + 1], part[k + 2]}});
+      plastic_strain.push_back(part[k + 3]);
     }
   }
 }
@@ -1387,12 +1630,15 @@ SolveStatistics BiotSolver<dim>::last_statistics() const {
 
 template <int dim>
 BiotState BiotSolver<dim>::save_state() const {
+  const auto& im = *impl_;
   BiotState s;
-  s.solution.assign(impl_->solution.begin(), impl_->solution.end());
-  s.old_solution.assign(impl_->old_solution.begin(), impl_->old_solution.end());
-  s.time = impl_->time;
-  s.plastic_stress.reserve(6 * impl_->tau_committed.size());
-  for (const auto& t : impl_->tau_committed) {
+  TrilinosVector old_owned(im.owned, im.comm);
+  old_owned = im.old_solution;
+  s.solution.assign(im.owned_solution.begin(), im.owned_solution.end());
+  s.old_solution.assign(old_owned.begin(), old_owned.end());
+  s.time = im.time;
+  s.plastic_stress.reserve(6 * im.tau_committed.size());
+  for (const auto& t : im.tau_committed) {
     s.plastic_stress.insert(s.plastic_stress.end(), t.begin(), t.end());
   }
   return s;
@@ -1400,16 +1646,21 @@ BiotState BiotSolver<dim>::save_state() const {
 
 template <int dim>
 void BiotSolver<dim>::restore_state(const BiotState& state) {
-  if (state.solution.size() != impl_->solution.size()) {
+  auto& im = *impl_;
+  if (state.solution.size() != im.owned.n_elements() ||
+      state.old_solution.size() != im.owned.n_elements()) {
     throw std::invalid_argument("BiotSolver::restore_state: state has the wrong size");
   }
-  std::copy(state.solution.begin(), state.solution.end(), impl_->solution.begin());
-  std::copy(state.old_solution.begin(), state.old_solution.end(), impl_->old_solution.begin());
-  impl_->time = state.time;
-  if (state.plastic_stress.size() == 6 * impl_->tau_committed.size()) {
-    for (std::size_t i = 0; i < impl_->tau_committed.size(); ++i) {
+  std::copy(state.solution.begin(), state.solution.end(), im.owned_solution.begin());
+  im.solution = im.owned_solution;
+  TrilinosVector old_owned(im.owned, im.comm);
+  std::copy(state.old_solution.begin(), state.old_solution.end(), old_owned.begin());
+  im.old_solution = old_owned;
+  im.time = state.time;
+  if (state.plastic_stress.size() == 6 * im.tau_committed.size()) {
+    for (std::size_t i = 0; i < im.tau_committed.size(); ++i) {
       std::copy(state.plastic_stress.begin() + 6 * i, state.plastic_stress.begin() + 6 * i + 6,
-                impl_->tau_committed[i].begin());
+                im.tau_committed[i].begin());
     }
   }
 }

@@ -4,7 +4,10 @@
 //   (1/M) dp/dt + alpha d(eps_v)/dt - div((k/mu) grad p) = 0,
 // on an annulus around a well or a column, 2D plane strain (dim = 2) or 3D. The reference state
 // is the in-situ stress sigma_0 and pore pressure p0; displacements are measured from it.
-// Taylor-Hood Q2/Q1 by default, Q1/Q1 selectable; serial triangulation and a sparse direct solver.
+// Taylor-Hood Q2/Q1 by default, Q1/Q1 selectable. The mesh is a distributed triangulation (p4est)
+// over MPI_COMM_WORLD and the linear algebra distributed Trilinos: run under mpirun, each rank
+// assembles its own cells. Every query (point values, boundary integrals, error norms, plastic
+// points) returns the same global answer on every rank; save_state holds this rank's share.
 // This header keeps deal.II out (pimpl), so that bridge/ and apps/ stay light to compile.
 
 #include <array>
@@ -42,7 +45,8 @@ struct ErrorNorms {
   double pressure_l2_exact = 0.0;
 };
 
-/// Solution vector and time, for iterations within a time step.
+/// Solution vector and time, for iterations within a time step: the entries this rank owns, to be
+/// restored on the same rank of the same solver.
 struct BiotState {
   std::vector<double> solution;
   std::vector<double> old_solution;
@@ -111,8 +115,13 @@ class BiotSolver {
   unsigned int last_nonlinear_iterations() const;
   SolveStatistics last_statistics() const;
 
-  /// VTU of displacement, pressure, total and effective stress (compression positive).
+  /// VTU of displacement, pressure, total and effective stress (compression positive): the
+  /// cells of this rank (all cells on one rank).
   std::string vtu() const;
+  /// PVTU record naming the pieces basename.<rank>.vtu of all ranks (write it from rank 0).
+  std::string pvtu(const std::string& basename) const;
+  unsigned int n_ranks() const;
+  unsigned int rank() const;
 
   BiotState save_state() const;
   void restore_state(const BiotState& state);
@@ -120,6 +129,8 @@ class BiotSolver {
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+  /// VTU of this rank's cells, or with a basename the PVTU record of all pieces.
+  std::string output(const std::string& record_basename) const;
 };
 
 extern template class BiotSolver<2>;
