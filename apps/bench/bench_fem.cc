@@ -1,7 +1,9 @@
 #include "apps/bench/bench_fem.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -54,18 +56,32 @@ fem::BiotParameters wellbore_problem(unsigned int level, fem::LinearSolver solve
   return p;
 }
 
+/// Times are those of rank 0; only rank 0 prints.
 template <int dim>
 void run_levels(unsigned int n_levels, const std::vector<fem::LinearSolver>& solvers) {
-  std::printf("%-10s %5s %9s %10s %12s %10s %10s\n", "solver", "level", "cells", "dofs",
-              "assemble[s]", "solve[s]", "Krylov its");
+  bool header = true;
   for (const auto solver : solvers) {
     for (unsigned int level = 0; level <= n_levels; ++level) {
       fem::BiotSolver<dim> s(wellbore_problem<dim>(level, solver));
       s.solve_steady();
       const auto st = s.last_statistics();
-      std::printf("%-10s %5u %9zu %10zu %12.4f %10.4f %10u\n",
-                  solver == fem::LinearSolver::direct ? "direct" : "iterative", level, s.n_cells(),
-                  s.n_dofs(), st.assemble_seconds, st.solve_seconds, st.linear_iterations);
+      if (s.rank() != 0) {
+        continue;
+      }
+      if (header) {
+        std::printf(
+            "FEM far field: drained wellbore, Table 3.1 cylinder, quarter annulus, %dD, "
+            "Taylor-Hood\n",
+            dim);
+        std::printf("%-10s %5s %5s %9s %10s %12s %10s %10s\n", "solver", "ranks", "level", "cells",
+                    "dofs", "assemble[s]", "solve[s]", "Krylov its");
+        header = false;
+      }
+      std::printf("%-10s %5u %5u %9zu %10zu %12.4f %10.4f %10u\n",
+                  solver == fem::LinearSolver::direct ? "direct" : "iterative", s.n_ranks(), level,
+                  s.n_cells(), s.n_dofs(), st.assemble_seconds, st.solve_seconds,
+                  st.linear_iterations);
+      std::fflush(stdout);
     }
   }
 }
@@ -75,6 +91,7 @@ void run_levels(unsigned int n_levels, const std::vector<fem::LinearSolver>& sol
 int run_bench_fem(int argc, char** argv) {
   unsigned int n_levels = 3;
   int dim = 2;
+  int ranks = 0;  // 0: as started (one rank, or the ranks of an enclosing mpirun)
   std::vector<fem::LinearSolver> solvers = {fem::LinearSolver::direct,
                                             fem::LinearSolver::iterative};
   for (int k = 0; k < argc; ++k) {
@@ -86,6 +103,8 @@ int run_bench_fem(int argc, char** argv) {
     const std::string v = argv[++k];
     if (a == "--refinements") {
       n_levels = static_cast<unsigned int>(std::stoul(v));
+    } else if (a == "--ranks" && (v == "1" || v == "2" || v == "3" || v == "4")) {
+      ranks = std::stoi(v);
     } else if (a == "--dim" && (v == "2" || v == "3")) {
       dim = std::stoi(v);
     } else if (a == "--solver" && (v == "direct" || v == "iterative" || v == "both")) {
@@ -99,11 +118,20 @@ int run_bench_fem(int argc, char** argv) {
       return 2;
     }
   }
+  if (ranks > 0) {
+    // The same benchmark on R ranks: this binary again, under mpirun, without --ranks.
+    std::string command = "mpirun --allow-run-as-root --oversubscribe -np " +
+                          std::to_string(ranks) + " " +
+                          std::filesystem::read_symlink("/proc/self/exe").string() + " bench fem";
+    for (int k = 0; k < argc; k += 2) {
+      if (std::string(argv[k]) != "--ranks") {
+        command += std::string(" ") + argv[k] + " " + argv[k + 1];
+      }
+    }
+    const int status = std::system(command.c_str());
+    return status == 0 ? 0 : 1;
+  }
   try {
-    std::printf(
-        "FEM far field: drained wellbore, Table 3.1 cylinder, quarter annulus, %dD, "
-        "Taylor-Hood, serial (one MPI rank)\n",
-        dim);
     if (dim == 2) {
       run_levels<2>(n_levels, solvers);
     } else {
