@@ -711,8 +711,13 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
 
   std::vector<SymmetricTensor<2, dim>> eps(dofs_per_cell);
   std::vector<double> div(dofs_per_cell), phi_p(dofs_per_cell);
-  std::vector<Tensor<1, dim>> grad_p(dofs_per_cell);
+  std::vector<Tensor<1, dim>> grad_p(dofs_per_cell), phi_u(dofs_per_cell);
   std::vector<double> old_div(n_q), old_p(n_q);
+  Tensor<1, dim> body_force;
+  for (int d = 0; d < dim; ++d) {
+    body_force[d] = prm.sources.body_force[d];
+  }
+  const double fluid_source = prm.sources.fluid_source;
   std::vector<SymmetricTensor<2, dim>> eps_now(n_q);
   const bool plastic = prm.material.plasticity;
   const MohrCoulombProperties mc = mohr_coulomb_properties(prm.material);
@@ -771,6 +776,7 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
         eps[k] = fe_values[u_ex].symmetric_gradient(k, q);
         div[k] = fe_values[u_ex].divergence(k, q);
         phi_p[k] = fe_values[p_ex].value(k, q);
+        phi_u[k] = fe_values[u_ex].value(k, q);
         grad_p[k] = fe_values[p_ex].gradient(k, q);
       }
       const double lambda = coef.lame_lambda[q];
@@ -802,7 +808,10 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
                 jxw;
           }
         }
+        // Body force f on the displacement test functions; the fluid source q enters the mass
+        // balance scaled like the flow term (dt in a transient step, none when undrained).
         cell_rhs(i) += (-(sigma0 * eps[i]) + (tau_q * eps[i]) - alpha * p0 * div[i] +
+                        body_force * phi_u[i] + c_flow * fluid_source * phi_p[i] +
                         coupling * old_div[q] * phi_p[i] + storage * old_p[q] * phi_p[i]) *
                        jxw;
       }

@@ -1,6 +1,7 @@
 #include "fem/parameters.h"
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
 
 #include <cmath>
 #include <sstream>
@@ -415,6 +416,31 @@ void InitialState::parse_parameters(const dealii::ParameterHandler& prm) {
   p.leave_subsection();
 }
 
+// ---- Volume sources ---------------------------------------------------------------------------
+
+void SourceParameters::declare_parameters(dealii::ParameterHandler& prm) {
+  using dealii::Patterns::Double;
+  using dealii::Patterns::List;
+  prm.enter_subsection("FEM sources");
+  prm.declare_entry("Body force", "0, 0, 0", List(Double(), 3, 3),
+                    "Body force f (x, y, z) in the momentum balance, e.g. (0, -rho g, 0) for the "
+                    "weight of a 2D column. Units: N/m^3.");
+  prm.declare_entry("Fluid source", "0", Double(),
+                    "Fluid source q in the mass balance: volume injected per volume and time "
+                    "(negative: extraction). Units: 1/s.");
+  prm.leave_subsection();
+}
+
+void SourceParameters::parse_parameters(const dealii::ParameterHandler& prm) {
+  auto& p = const_cast<dealii::ParameterHandler&>(prm);
+  p.enter_subsection("FEM sources");
+  const auto items = dealii::Utilities::split_string_list(p.get("Body force"));
+  for (std::size_t d = 0; d < 3; ++d)
+    body_force[d] = dealii::Utilities::string_to_double(items.at(d));
+  fluid_source = p.get_double("Fluid source");
+  p.leave_subsection();
+}
+
 // ---- Boundary conditions --------------------------------------------------------------------
 
 void BoundaryConditions::declare_parameters(dealii::ParameterHandler& prm) {
@@ -560,6 +586,7 @@ void BiotParameters::declare_parameters(dealii::ParameterHandler& prm) {
   SolverParameters::declare_parameters(prm);
   InitialState::declare_parameters(prm);
   BoundaryConditions::declare_parameters(prm);
+  SourceParameters::declare_parameters(prm);
 }
 
 void BiotParameters::parse_parameters(const dealii::ParameterHandler& prm) {
@@ -568,6 +595,7 @@ void BiotParameters::parse_parameters(const dealii::ParameterHandler& prm) {
   solver.parse_parameters(prm);
   initial.parse_parameters(prm);
   boundary.parse_parameters(prm);
+  sources.parse_parameters(prm);
 }
 
 void BiotParameters::check(int dim) const {

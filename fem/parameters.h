@@ -126,6 +126,17 @@ struct InitialState {
   void parse_parameters(const dealii::ParameterHandler& prm);
 };
 
+/// Volume sources: a body force f in the momentum balance (e.g. the rock's weight) and a fluid
+/// source q in the mass balance, div(sigma' - alpha p I) + f = 0 and
+/// (1/M) dp/dt + alpha d(eps_v)/dt - div((k/mu) grad p) = q.
+struct SourceParameters {
+  std::array<double, 3> body_force{{0.0, 0.0, 0.0}};  ///< f, N/m^3
+  double fluid_source = 0.0;  ///< q, volume of fluid injected per volume and time, 1/s
+
+  static void declare_parameters(dealii::ParameterHandler& prm);
+  void parse_parameters(const dealii::ParameterHandler& prm);
+};
+
 enum class MechanicalType {
   free,           ///< total traction zero
   normal_stress,  ///< total traction -value n (a fluid or platen pressure, compression positive)
@@ -180,6 +191,7 @@ struct BiotParameters {
   SolverParameters solver;
   InitialState initial;
   BoundaryConditions boundary;
+  SourceParameters sources;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(const dealii::ParameterHandler& prm);

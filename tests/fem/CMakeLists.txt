@@ -5,6 +5,7 @@ set(_fem_tests
   test_fem_flow
   test_fem_consolidation
   test_fem_plasticity
+  test_fem_sources
 )
 foreach(_t IN LISTS _fem_tests)
   add_executable(${_t} ${_t}.cc)
