@@ -19,6 +19,7 @@
 #include "bridge/input/dem_schema.h"
 #include "bridge/input/input_checks.h"
 #include "bridge/run/run_context.h"
+#include "bridge/scenes/dem_material.h"
 #include "bridge/scenes/scene.h"
 #include "dem/contact/parallel_bond.h"
 #include "dem/core/simulation.h"
@@ -28,16 +29,6 @@
 namespace sandbridge::bridge {
 
 namespace {
-
-dem::ParameterSchema material_schema() {
-  dem::ParameterSchema schema;
-  dem::ContactParameters::declare_parameters(schema);
-  dem::IntegrationParameters::declare_parameters(schema);
-  dem::NeighborList::declare_parameters(schema);
-  dem::RadiusExpansionParameters::declare_parameters(schema);
-  dem::BondParameters::declare_parameters(schema);
-  return schema;
-}
 
 struct Target {
   const char* key;       ///< parameter in Calibration/Targets
@@ -53,16 +44,8 @@ const Target targets[] = {{"Young modulus", "Young's modulus E (secant at 50 %)"
                           {"Friction angle", "friction angle phi", "deg", 1.0}};
 
 void declare_calibration(dealii::ParameterHandler& prm) {
-  declare_schema(material_schema(), prm);
+  DemMaterial::declare_parameters(prm);
   using namespace dealii::Patterns;
-  prm.enter_subsection("Bonding");
-  prm.declare_entry("bond modulus", "20e9", Double(0.0, 1e15),
-                    "Units: Pa. Parallel bond modulus E_pb; each bond gets kn_bar = E_pb / (R_i + "
-                    "R_j) (PFC). 0 keeps 'Parallel bond/normal stiffness' and 'shear stiffness'.");
-  prm.declare_entry("shear to normal stiffness ratio", "0.2", Double(0.0, 100.0),
-                    "Units: 1. ks_bar / kn_bar of the bonds when the bond modulus is used.");
-  prm.declare_entry("seed", "1", Integer(0, 2147483647), "Seed of the choice of bonded contacts.");
-  prm.leave_subsection();
   prm.enter_subsection("Calibration");
   prm.declare_entry("consolidation stress", "1e6", Double(0.0, 1e10),
                     "Units: Pa. Isotropic stress the sample is consolidated to before bonding.");
@@ -103,13 +86,7 @@ void declare_calibration(dealii::ParameterHandler& prm) {
 }
 
 struct CalibrationScene {
-  dem::ContactParameters contact;
-  dem::IntegrationParameters integration;
-  dem::NeighborList neighbors;
-  dem::RadiusExpansionParameters packing;
-  dem::BondParameters bond;
-  double bond_modulus = 0.0, bond_shear_ratio = 0.2;
-  long bond_seed = 1;
+  DemMaterial material;
   double consolidation_stress = 1e6;
   std::vector<double> confinements;
   CompressionTestSettings test;
@@ -118,24 +95,14 @@ struct CalibrationScene {
 };
 
 CalibrationScene read_calibration(const dealii::ParameterHandler& const_prm) {
-  const dem::ParameterValues values = values_of_schema(material_schema(), const_prm);
   CalibrationScene s;
-  s.contact.parse_parameters(values);
-  s.integration.parse_parameters(values);
-  s.neighbors.parse_parameters(values);
-  s.packing.parse_parameters(values);
-  s.bond.parse_parameters(values);
+  s.material.parse_parameters(const_prm);
   auto& prm = const_cast<dealii::ParameterHandler&>(const_prm);  // getters are non-const
-  prm.enter_subsection("Bonding");
-  s.bond_modulus = prm.get_double("bond modulus");
-  s.bond_shear_ratio = prm.get_double("shear to normal stiffness ratio");
-  s.bond_seed = prm.get_integer("seed");
-  prm.leave_subsection();
-  if (s.packing.vessel.shape != dem::VesselShape::cylinder) {
-    dem::ParameterValues packing = values;
-    packing.enter_subsection("Packing");
-    throw InputError("Packing/vessel", packing.get_text("vessel"),
-                     "'cylinder' for the calibration tests");
+  if (s.material.packing.vessel.shape != dem::VesselShape::cylinder) {
+    prm.enter_subsection("Packing");
+    const std::string vessel = prm.get("vessel");
+    prm.leave_subsection();
+    throw InputError("Packing/vessel", vessel, "'cylinder' for the calibration tests");
   }
   prm.enter_subsection("Calibration");
   s.consolidation_stress = prm.get_double("consolidation stress");
@@ -188,14 +155,12 @@ std::string test_name(double confinement) {
 void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
   const CalibrationScene scene = read_calibration(prm);
   dem::Simulation sample;
-  sample.contact() = scene.contact;
-  sample.integration() = scene.integration;
-  sample.neighbors() = scene.neighbors;
+  scene.material.apply_to(sample);
   sample.set_threads(scene.threads);
 
   // Preparation: radius expansion, consolidation, bonds.
   auto t0 = std::chrono::steady_clock::now();
-  const dem::PackingResult packed = dem::pack_by_radius_expansion(sample, scene.packing);
+  const dem::PackingResult packed = dem::pack_by_radius_expansion(sample, scene.material.packing);
   context.log("packing: " + std::to_string(packed.n_particles) + " grains, time step " +
               dem::format_number(sample.time_step()) + " s, porosity " +
               dem::format_number(packed.porosity) + " (target " +
@@ -206,7 +171,7 @@ void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
   // Consolidated with the packing friction too (frictionless in PFC's material genesis, so that
   // the sample is dense and well coordinated when the bonds are installed).
   const double friction = sample.contact().friction;
-  sample.contact().friction = scene.packing.friction;
+  sample.contact().friction = scene.material.packing.friction;
   const dem::CylinderConsolidationResult consolidated = dem::consolidate_cylinder(
       sample, packed.walls, scene.consolidation_stress, scene.consolidation_stress,
       scene.test.stress_tolerance, scene.test.force_tolerance, scene.test.max_equilibrium_steps);
@@ -218,9 +183,7 @@ void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
               dem::format_number(porosity) + ", contacts per grain " +
               dem::format_number(2.0 * static_cast<double>(sample.statistics().n_contacts) /
                                  static_cast<double>(packed.n_particles)));
-  const std::size_t n_bonds =
-      dem::bond_sample(sample, scene.bond, scene.bond_modulus, scene.bond_shear_ratio,
-                       static_cast<std::uint64_t>(scene.bond_seed));
+  const std::size_t n_bonds = scene.material.bond_sample(sample);
   context.log("bonds: " + std::to_string(n_bonds) + " of " +
               std::to_string(sample.statistics().n_contacts) + " contacts; time step " +
               dem::format_number(sample.time_step()) + " s");

@@ -523,7 +523,12 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
                                 t.force_tolerance, t.max_equilibrium_steps)
         .converged;
   };
+  // With the packing friction (frictionless by default), as `sandbridge calibrate` prepares the
+  // same material, so that the sample is dense when the bonds are installed.
+  const double friction = sim.contact().friction;
+  sim.contact().friction = scene.material.packing.friction;
   const bool at_bonding_stress = consolidate(t.bonding_stress, t.bonding_stress, t.bonding_stress);
+  sim.contact().friction = friction;
   const std::size_t n_bonds = scene.material.bond_sample(sim);
   context.log(std::string("consolidation to the bonding stress ") +
               (at_bonding_stress ? "converged" : "did NOT converge") + "; " +
