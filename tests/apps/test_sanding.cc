@@ -58,3 +58,27 @@ TEST(SpfSanding, SmallThickWalledCylinderBalancesItsWallLoadsAndCountsEveryGrain
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   fs::remove_all(dir);
 }
+
+// The small variant at the thesis's load (60 MPa, dry; section 3.3.3): the sigma_theta profile of
+// the elastic zone against Risnes (Eq. 3.27-3.28) and the plastic radius, the sigma_theta peak,
+// against the Risnes R_c. The rings are 2 mm wide, one or two grains; the tolerances are
+// 10 % on the elastic profile (its mean over the rings) and 25 % on the plastic radius.
+TEST(SpfSanding, SmallThickWalledCylinderAt60MPaFollowsRisnes) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("sandbridge-sanding60-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const std::string case_file =
+      std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/twc-risnes/twc-risnes-small.prm";
+  ASSERT_EQ(run("run " + case_file + " --quiet --output " + dir.string() +
+                " --set 'Sanding test/flow=false'"),
+            0);
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json r = nlohmann::json::parse(in)["results"]["dry"];
+  EXPECT_TRUE(r["equilibrium_converged"].get<bool>());
+  EXPECT_LT(r["hoop_force_balance_relative_error"].get<double>(), 0.05);
+  EXPECT_LT(r["elastic_sigma_theta_mean_relative_error"].get<double>(), 0.10);
+  const double rc_dem = r["plastic_radius_dem_m"].get<double>();
+  const double rc_risnes = r["plastic_radius_risnes_m"].get<double>();
+  EXPECT_NEAR(rc_dem, rc_risnes, 0.25 * rc_risnes);
+  fs::remove_all(dir);
+}
