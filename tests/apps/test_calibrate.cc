@@ -1,7 +1,9 @@
 // Calibration: the strength analysis against curves with known answers, and `sandbridge
 // calibrate` on the small Castlegate case as a user runs it.
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "cli_runner.h"
 
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,10 @@ namespace fs = std::filesystem;
 using namespace sandbridge::bridge;
 
 namespace {
+
+using sandbridge::testing::run_cli;
+using sandbridge::testing::slurp;
+using Result = sandbridge::testing::CliResult;
 
 TEST(StrengthAnalysis, SecantModulusAndPoissonRatioOfAParabolicCurve) {
   // sigma = s0 + E e (1 - e / (2 e_p)) peaks at e_p with a rise E e_p / 2; half of it is reached
@@ -76,23 +82,6 @@ TEST(StrengthAnalysis, MohrCoulombFitRecoversCohesionAndFrictionAngle) {
   EXPECT_NEAR(sum, 0.0, 1e-9 * s1.back());
   EXPECT_FALSE(fit_mohr_coulomb({0.0, 0.0}, {1e6, 2e6}).valid);
   EXPECT_FALSE(fit_mohr_coulomb({0.0, 1e6}, {2e6, 2.5e6}).valid);  // slope below 1: no phi
-}
-
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
-
-Result run_cli(const std::string& arguments) {
-  const std::string command = std::string(SANDBRIDGE_EXECUTABLE) + " " + arguments + " 2>&1";
-  Result result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  char buffer[512];
-  while (pipe && std::fgets(buffer, sizeof buffer, pipe))
-    result.output += buffer;
-  const int status = pipe ? ::pclose(pipe) : -1;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return result;
 }
 
 fs::path scratch(const std::string& name) {

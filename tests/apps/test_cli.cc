@@ -2,7 +2,9 @@
 // bad input (a clear message naming the parameter, the value and what is allowed; exit code 2;
 // no stack trace).
 #include <gtest/gtest.h>
+
 #include <sys/wait.h>
+#include "cli_runner.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -17,29 +19,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Result run_cli(const std::string& arguments) {
-  const std::string command = std::string(SANDBRIDGE_EXECUTABLE) + " " + arguments + " 2>&1";
-  Result result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  char buffer[512];
-  while (pipe && std::fgets(buffer, sizeof buffer, pipe))
-    result.output += buffer;
-  const int status = pipe ? ::pclose(pipe) : -1;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return result;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using sandbridge::testing::run_cli;
+using sandbridge::testing::slurp;
+using Result = sandbridge::testing::CliResult;
 
 class Cli : public ::testing::Test {
  protected:

@@ -4,9 +4,11 @@
 // interrupted; the kill may lose at most one checkpoint interval. And the refusals: no
 // checkpoint, changed parameters, another program version, a finished run.
 #include <gtest/gtest.h>
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
+#include "cli_runner.h"
 
 #include <chrono>
 #include <cstdio>
@@ -25,31 +27,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
+using sandbridge::testing::run_cli;
+using sandbridge::testing::slurp;
+using Result = sandbridge::testing::CliResult;
+
 constexpr double kCheckpointSeconds = 0.3;
-
-struct Result {
-  int exit_code = -1;
-  std::string output;
-};
-
-Result run_cli(const std::string& arguments) {
-  const std::string command = std::string(SANDBRIDGE_EXECUTABLE) + " " + arguments + " 2>&1";
-  Result result;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  char buffer[512];
-  while (pipe && std::fgets(buffer, sizeof buffer, pipe))
-    result.output += buffer;
-  const int status = pipe ? ::pclose(pipe) : -1;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return result;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // The consolidation case, cut down: 200 grains in a 7 mm box consolidated to 5 %, then bonded
 // (random bond radii) and held for 3000 steps, in which a few bonds break; a checkpoint every

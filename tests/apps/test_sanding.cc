@@ -4,28 +4,16 @@
 // with the pore pressure), and every grain must be accounted for (in the sample, drilled,
 // produced).
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "cli_runner.h"
+
 namespace fs = std::filesystem;
 
-namespace {
-
-int run(const std::string& arguments) {
-  const std::string command = std::string(SANDBRIDGE_EXECUTABLE) + " " + arguments + " 2>&1";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  char buffer[512];
-  while (pipe && std::fgets(buffer, sizeof buffer, pipe))
-    std::fputs(buffer, stdout);
-  const int status = pipe ? ::pclose(pipe) : -1;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-}  // namespace
+using sandbridge::testing::run_cli;
 
 TEST(SpfSanding, SmallThickWalledCylinderBalancesItsWallLoadsAndCountsEveryGrain) {
   const fs::path dir =
@@ -33,11 +21,12 @@ TEST(SpfSanding, SmallThickWalledCylinderBalancesItsWallLoadsAndCountsEveryGrain
   fs::remove_all(dir);
   const std::string case_file =
       std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/twc-risnes/twc-risnes-small.prm";
-  const int code = run("run " + case_file + " --quiet --output " + dir.string() +
-                       " --set 'Sanding test/Sigma H=2e6' --set 'Sanding test/Sigma h=2e6'"
-                       " --set 'Sanding test/axial stress=2e6'"
-                       " --set 'SPF/Darcy flow/outer pressure=0.5e6'"
-                       " --set 'SPF/Coupling cycle/maximum iterations=3'");
+  const int code = run_cli("run " + case_file + " --quiet --output " + dir.string() +
+                           " --set 'Sanding test/Sigma H=2e6' --set 'Sanding test/Sigma h=2e6'"
+                           " --set 'Sanding test/axial stress=2e6'"
+                           " --set 'SPF/Darcy flow/outer pressure=0.5e6'"
+                           " --set 'SPF/Coupling cycle/maximum iterations=3'")
+                       .exit_code;
   ASSERT_EQ(code, 0);
   std::ifstream in(dir / "summary.json");
   const nlohmann::json summary = nlohmann::json::parse(in);
@@ -69,8 +58,9 @@ TEST(SpfSanding, SmallThickWalledCylinderAt60MPaFollowsRisnes) {
   fs::remove_all(dir);
   const std::string case_file =
       std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/twc-risnes/twc-risnes-small.prm";
-  ASSERT_EQ(run("run " + case_file + " --quiet --output " + dir.string() +
-                " --set 'Sanding test/flow=false'"),
+  ASSERT_EQ(run_cli("run " + case_file + " --quiet --output " + dir.string() +
+                    " --set 'Sanding test/flow=false'")
+                .exit_code,
             0);
   std::ifstream in(dir / "summary.json");
   const nlohmann::json r = nlohmann::json::parse(in)["results"]["dry"];
