@@ -135,11 +135,14 @@ double Simulation::critical_time_step() const {
   // larger of kn and ks per contact), or its own stiffness when it touches nothing:
   // dt = min sqrt(m / k_sum) (thesis Eq. 3.21, as PFC). The tangential mode of a sphere has
   // omega^2 <= 3.5 ks/m, stable for dt < 1.07 sqrt(m / ks), so it adds no tighter bound; bond
-  // bending adds sqrt(I / (kn_bar I_bond)).
+  // bending adds sqrt(I / (kn_bar I_bond)) and rolling resistance sqrt(I / k_r) with the
+  // rolling stiffnesses k_r of the particle's contacts summed as the bending ones.
   const ParticleSystem& p = particles_;
   const std::size_t n = p.size();
-  std::vector<double> k_sum(n, 0.0), kr_bond(n, 0.0);
+  std::vector<double> k_sum(n, 0.0), k_rotation(n, 0.0);
   const bool linear = contact_.law == ContactLaw::linear;
+  const bool rolling = contact_.rolling_resistance;
+  const double mu_r = contact_.rolling_friction;
   if (linear && neighbors_.built_for(n)) {
     neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t s, const Vec3&) {
       const Vec3 d = p.position(j) + domain_.shift_vector(s) - p.position(i);
@@ -151,6 +154,11 @@ double Simulation::critical_time_step() const {
       const double k = std::max(contact_.shear_normal_ratio * kn, kn + k_extra);
       k_sum[i] += k;
       k_sum[j] += k;
+      if (rolling) {
+        const double k_r = rolling_stiffness(kn, mu_r, rolling_radius(p.radius[i], p.radius[j]));
+        k_rotation[i] += k_r;
+        k_rotation[j] += k_r;
+      }
     });
   }
   for (std::size_t b = 0; b < bonds_.size(); ++b) {
@@ -159,7 +167,7 @@ double Simulation::critical_time_step() const {
     const auto& pr = bonds_.properties[b];
     for (std::uint32_t m : {bonds_.i[b], bonds_.j[b]}) {
       k_sum[m] += std::max(pr.normal_stiffness, pr.shear_stiffness) * pr.area();
-      kr_bond[m] += pr.normal_stiffness * pr.inertia();
+      k_rotation[m] += pr.normal_stiffness * pr.inertia();
     }
   }
   double dt = 1.0e300;
@@ -178,14 +186,16 @@ double Simulation::critical_time_step() const {
           const double k_extra =
               contact_extension_ ? contact_extension_->wall_stiffness(wi, i) : 0.0;
           k += std::max(w.shear_normal_ratio * kw, kw + k_extra);
+          if (rolling)
+            k_rotation[i] += rolling_stiffness(kw, mu_r, rolling_radius(p.radius[i], 0.0));
         }
       }
       k = std::max(k, p.stiffness[i]);
     }
     if (k > 0.0)
       dt = std::min(dt, std::sqrt(p.mass[i] / k));
-    if (kr_bond[i] > 0.0)
-      dt = std::min(dt, std::sqrt(1.0 / (p.inv_inertia[i] * kr_bond[i])));
+    if (k_rotation[i] > 0.0)
+      dt = std::min(dt, std::sqrt(1.0 / (p.inv_inertia[i] * k_rotation[i])));
     if (!linear) {
       const double rho = p.mass[i] / (4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3));
       dt = std::min(dt, M_PI * p.radius[i] * std::sqrt(rho / g) / (0.1631 * nu + 0.8766));

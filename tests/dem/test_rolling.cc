@@ -94,6 +94,30 @@ TEST(RollingResistance, OffByDefaultAndRejectedWithoutCoefficient) {
   }
 }
 
+// Two equal spheres in contact with a large rolling coefficient: the rolling spring
+// k_r = 2.25 kn mu_r^2 R_r^2 on the sphere's inertia I = 0.4 m R^2 is the stiffest mode, so the
+// critical time step is sqrt(I / k_r); without rolling it is sqrt(m / k), the particle's own
+// spring k bounding the contact's kn = k / 2 from below.
+TEST(RollingResistance, CriticalTimeStepIncludesTheRollingSpring) {
+  const double R = 1.0e-3, rho = 2650.0, k = 1.0e5, mu_r = 2.0;
+  const auto critical_step = [&](bool rolling) {
+    Simulation sim;
+    testing::make_undamped(sim);
+    sim.contact().contact_modulus = k / (4.0 * R);  // particle k = 4 R E_c (Eq. 4.31)
+    sim.contact().rolling_resistance = rolling;
+    sim.contact().rolling_friction = mu_r;
+    sim.add_particle({0.0, 0.0, 0.0}, R, rho);
+    sim.add_particle({2.0 * R - 1.0e-6, 0.0, 0.0}, R, rho);
+    sim.setup();
+    return sim.critical_time_step();
+  };
+  const double m = rho * 4.0 / 3.0 * M_PI * R * R * R;
+  const double kn = 0.5 * k;  // two equal particle springs in series (Eq. 4.9)
+  const double k_r = 2.25 * kn * mu_r * mu_r * (0.5 * R) * (0.5 * R);
+  EXPECT_LT(relative_error(critical_step(false), std::sqrt(m / k)), 1e-12);
+  EXPECT_LT(relative_error(critical_step(true), std::sqrt(0.4 * m * R * R / k_r)), 1e-12);
+}
+
 // A sphere rolling without slip on a plane under gravity with the limiting moment M = mu_r R m g
 // against its spin: m dv/dt = F_t, I dw/dt = -R F_t - M, v = R w give
 // dv/dt = -M R / (I + m R^2) = -(5/7) mu_r g, and the angular deceleration dw/dt = -(5/7) mu_r g /
