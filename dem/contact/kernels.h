@@ -100,12 +100,16 @@ inline double hertz_normal_force(double e_star, double r_star, double overlap) {
 /// Common core of the linear and Hertz-Mindlin laws once the coefficients are known for this
 /// overlap: elastic normal force fn_elastic (N, >0 repulsive), a normal dashpot, an incremental
 /// tangential spring with Coulomb slip (thesis Eq. 3.1-3.3). Returns the force on i.
+/// fn_pore is a normal force the pore water carries at the contact (the water elements of
+/// Eq. 5.4): it pushes the grains apart but, by the effective stress principle, does not add to
+/// the friction limit, which is mu times the grains' own normal force.
 template <bool kEnergy>
 inline Vec3 spring_dashpot_force(const ContactCoefficients& c, double fn_elastic, const Vec3& n,
-                                 const Vec3& v_rel, double dt, Vec3& shear, ContactEnergy* energy) {
+                                 const Vec3& v_rel, double dt, Vec3& shear, ContactEnergy* energy,
+                                 double fn_pore = 0.0) {
   const double vn = dot(v_rel, n);  // > 0 approaching
   const Vec3 vt = v_rel - vn * n;
-  const double fn = fn_elastic + c.cn * vn;
+  const double fn = fn_elastic + c.cn * vn;  // carried by the grains: the effective part
   rotate_shear_history(n, shear);
   shear += dt * vt;
   Vec3 fs = -c.ks * shear;  // elastic tangential force on i (Eq. 3.3)
@@ -129,7 +133,7 @@ inline Vec3 spring_dashpot_force(const ContactCoefficients& c, double fn_elastic
     energy->damping = (c.cn * vn * vn - dot(f_damp_t, vt)) * dt;
     energy->friction = slip_work;
   }
-  return fs + f_damp_t - fn * n;
+  return fs + f_damp_t - (fn + fn_pore) * n;
 }
 
 /// Linear law coefficients (PFC style): normal stiffness kn (series of the two particles,

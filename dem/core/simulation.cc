@@ -472,8 +472,8 @@ void Simulation::pair_force_loop() {
                 linear_pair_coefficients(ki, kp[j], mi, mass[j], ratio, sqrt_ratio, zeta, mu);
             kn_tangent = c.kn;
             fn_elastic = linear_normal_force(c.kn, overlap);
-            f = spring_dashpot_force<kEnergy>(c, fn_elastic + fn_extra, nrm, v_rel, dt, shear[k],
-                                              &e);
+            f = spring_dashpot_force<kEnergy>(c, fn_elastic, nrm, v_rel, dt, shear[k], &e,
+                                              fn_extra);
             if constexpr (kEnergy)
               e.strain += 0.5 * c.kn * overlap * overlap;
           } else {
@@ -483,8 +483,8 @@ void Simulation::pair_force_loop() {
                 hertz_mindlin_coefficients(e_star, g_star, r_star, overlap, zeta, m_eff, mu);
             kn_tangent = 1.5 * c.kn;  // 2 E* a
             fn_elastic = hertz_normal_force(e_star, r_star, overlap);
-            f = spring_dashpot_force<kEnergy>(c, fn_elastic + fn_extra, nrm, v_rel, dt, shear[k],
-                                              &e);
+            f = spring_dashpot_force<kEnergy>(c, fn_elastic, nrm, v_rel, dt, shear[k], &e,
+                                              fn_extra);
             if constexpr (kEnergy)
               e.strain += hertz_strain_energy(e_star, r_star, overlap);
           }
@@ -650,8 +650,8 @@ void Simulation::compute_wall_forces() {
           const ContactCoefficients c =
               linear_coefficients(kn, wall.shear_normal_ratio, zeta, p.mass[i], wall.friction);
           fn_elastic = linear_normal_force(kn, g.overlap);
-          f = spring_dashpot_force<kEnergy>(c, fn_elastic + fn_extra, g.normal, v_rel, dt, shear[i],
-                                            &e);
+          f = spring_dashpot_force<kEnergy>(c, fn_elastic, g.normal, v_rel, dt, shear[i], &e,
+                                            fn_extra);
           if constexpr (kEnergy)
             e.strain += 0.5 * kn * g.overlap * g.overlap;
         } else {
@@ -660,8 +660,8 @@ void Simulation::compute_wall_forces() {
               e_star, g_star, r_star, g.overlap, zeta, p.mass[i], wall.friction);
           kn = 1.5 * c.kn;  // tangent stiffness 2 E* a
           fn_elastic = hertz_normal_force(e_star, r_star, g.overlap);
-          f = spring_dashpot_force<kEnergy>(c, fn_elastic + fn_extra, g.normal, v_rel, dt, shear[i],
-                                            &e);
+          f = spring_dashpot_force<kEnergy>(c, fn_elastic, g.normal, v_rel, dt, shear[i], &e,
+                                            fn_extra);
           if constexpr (kEnergy)
             e.strain += hertz_strain_energy(e_star, r_star, g.overlap);
         }

@@ -50,6 +50,17 @@ TEST(ContactKernels, CoulombLimitAndHistoryRotation) {
   EXPECT_EQ(g.z, 0.0);
 }
 
+TEST(ContactKernels, PoreWaterForcePushesButDoesNotRaiseTheFrictionLimit) {
+  // Effective stress at a contact: 10 N carried by the grains, 6 N by the pore water. The
+  // normal force is 16 N; the tangential force is cut back to mu times the grains' 10 N.
+  const ContactCoefficients c = linear_coefficients(1.0e6, 1.0, 0.0, 1.0, 0.3);
+  Vec3 h{0, 0, 0};
+  const Vec3 n{0, 0, 1};
+  const Vec3 f = spring_dashpot_force<false>(c, 10.0, n, {1.0, 0.0, 0.0}, 1.0e-3, h, nullptr, 6.0);
+  EXPECT_NEAR(f.z, -16.0, 1e-12);
+  EXPECT_NEAR(f.x, -3.0, 1e-12);
+}
+
 TEST(ContactKernels, HertzForceAndEnergy) {
   const double e_star = hertz_effective_modulus(7e10, 0.25, 7e10, 0.25);
   EXPECT_NEAR(e_star, 7e10 / (2.0 * (1.0 - 0.0625)), 1e-3);
