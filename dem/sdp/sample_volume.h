@@ -5,6 +5,9 @@
 // independently of the water elements.
 
 #include <cstddef>
+#include <vector>
+
+#include "dem/packing/radius_expansion.h"
 
 namespace sandbridge::dem {
 class Simulation;
@@ -21,6 +24,9 @@ struct SampleVolumes {
 
 /// Walls first_wall .. first_wall + 5 as add_box_walls() makes them (x-, x+, y-, y+, z-, z+).
 SampleVolumes box_sample_volumes(const Simulation& sim, std::size_t first_wall);
+/// The same inside the walls of a vessel (a cylinder between platens: V = pi R^2 h, Eq. 4.68;
+/// a grain cut by the curved wall loses the cap of Eq. 4.73 for a plane, first order in r/R).
+SampleVolumes vessel_sample_volumes(const Simulation& sim, const VesselWalls& walls);
 
 /// Pore pressure implied by the pore volume change from `before` to `after` with water of
 /// compressibility C_w: the linear form of Eq. 4.58-4.59 and the exact K_f ln(V_p0 / V_p).

@@ -5,6 +5,8 @@
 
 #include "dem/core/simulation.h"
 #include "dem/packing/box_sample.h"
+#include "dem/packing/radius_expansion.h"
+#include "dem/packing/size_distribution.h"
 #include "dem/sdp/cubic_lattice.h"
 #include "dem/sdp/sample_volume.h"
 #include "dem/sdp/water_element.h"
@@ -14,6 +16,16 @@ namespace sandbridge::dem::sdp {
 
 void UndrainedCompressionParameters::declare_parameters(ParameterSchema& s) {
   s.enter_subsection("Undrained compression");
+  s.declare_selection("vessel", "box", {"box", "rigid cylinder"},
+                      "box: six servo walls load the sample isotropically (Tables 4.1-4.2); rigid "
+                      "cylinder: seated by the cylinder wall and the platens, then loaded by the "
+                      "platens alone with the cylinder wall fixed (Table 4.3).");
+  s.declare_real("cylinder radius", 5.0e-3, 1e-6, 100.0, "m",
+                 "Rigid cylinder: inner radius of the cylinder wall (Table 4.3: 25 mm).");
+  s.declare_real("cylinder height", 20.0e-3, 1e-6, 100.0, "m",
+                 "Rigid cylinder: height between the platens (Table 4.3: 100 mm).");
+  s.declare_real("target porosity", 0.37, 0.2, 0.95, "1",
+                 "Rigid cylinder: porosity the radius expansion aims at (Table 4.3: 0.359).");
   s.declare_selection("packing", "regular", {"regular", "irregular"},
                       "regular: simple cubic lattice of equal spheres (Table 4.1); irregular: "
                       "random spheres compacted by servo walls (Table 4.2).");
@@ -56,6 +68,10 @@ void UndrainedCompressionParameters::declare_parameters(ParameterSchema& s) {
 void UndrainedCompressionParameters::parse_parameters(const ParameterValues& given) {
   ParameterValues v = given;
   v.enter_subsection("Undrained compression");
+  vessel = v.get_text("vessel");
+  cylinder_radius = v.get_real("cylinder radius");
+  cylinder_height = v.get_real("cylinder height");
+  target_porosity = v.get_real("target porosity");
   packing = v.get_text("packing");
   lattice_size = static_cast<int>(v.get_integer("lattice size"));
   n_particles = v.get_integer("number of particles");
@@ -88,7 +104,14 @@ void UndrainedCompressionParameters::parse_parameters(const ParameterValues& giv
     throw InputError(
         v.full_path("maximum stress"), format_number(maximum_stress),
         "at least the calibration stress " + format_number(calibration_stress) + " Pa");
-  if (packing == "irregular" && !(2.0 * radius < box_size))
+  if (vessel == "rigid cylinder" && packing != "irregular")
+    throw InputError(v.full_path("packing"), packing,
+                     "irregular in a rigid cylinder (the cubic lattice fills a box)");
+  if (vessel == "rigid cylinder" && !(2.0 * radius < std::min(cylinder_radius, cylinder_height)))
+    throw InputError(
+        v.full_path("cylinder radius"), format_number(cylinder_radius),
+        "a cylinder wider and taller than a sphere diameter " + format_number(2.0 * radius) + " m");
+  if (packing == "irregular" && vessel == "box" && !(2.0 * radius < box_size))
     throw InputError(v.full_path("box size"), format_number(box_size),
                      "larger than a sphere diameter " + format_number(2.0 * radius) + " m");
   v.leave_subsection();
@@ -101,6 +124,39 @@ double mean_wall_stress(const Simulation& sim, std::size_t first) {
   for (std::size_t k = 0; k < 6; ++k)
     s += sim.walls()[first + k].stress();
   return s / 6.0;
+}
+
+double axial_stress(const Simulation& sim, const VesselWalls& w) {
+  return 0.5 * (sim.walls()[w.bottom].stress() + sim.walls()[w.top].stress());
+}
+
+/// The platens servo-controlled to `stress` (Pa) with the cylinder wall held where it is, until
+/// both platens are within the tolerance and the unbalanced force ratio below its tolerance.
+ConsolidationResult load_axially(Simulation& sim, const VesselWalls& w, double stress,
+                                 double stress_tolerance, double force_tolerance, long max_steps) {
+  std::vector<Wall>& walls = sim.walls();
+  walls[w.outer].servo = false;
+  walls[w.outer].radial_velocity = 0.0;
+  for (std::size_t k : {w.bottom, w.top}) {
+    walls[k].servo = true;
+    walls[k].target_stress = stress;
+  }
+  ConsolidationResult r;
+  const long check_every = 100;
+  for (long s = 0; s < max_steps; s += check_every) {
+    update_vessel_wall_areas(sim, w);
+    sim.step(check_every);
+    r.steps = s + check_every;
+    bool ok = true;
+    for (std::size_t k : {w.bottom, w.top})
+      ok = ok && std::abs(walls[k].stress() - stress) <= stress_tolerance * std::abs(stress);
+    if (ok && sim.unbalanced_force_ratio() < force_tolerance) {
+      r.converged = true;
+      break;
+    }
+  }
+  update_vessel_wall_areas(sim, w);
+  return r;
 }
 
 }  // namespace
@@ -117,13 +173,27 @@ UndrainedCompressionResult run_undrained_compression(
   sim.contact().law_name = "linear";
   sim.contact().contact_modulus = q.particle_stiffness / (4.0 * q.radius);  // Eq. 4.31
   sim.contact().friction = q.packing == "irregular" ? q.preparation_friction : q.friction;
-  std::size_t first = 0;
-  if (q.packing == "regular") {
+  const bool cylinder = q.vessel == "rigid cylinder";
+  VesselWalls walls;
+  walls.shape = VesselShape::box;
+  if (cylinder) {
+    RadiusExpansionParameters packing;
+    packing.vessel.shape = VesselShape::cylinder;
+    packing.vessel.outer_radius = q.cylinder_radius;
+    packing.vessel.height = q.cylinder_height;
+    packing.sizes = SizeDistribution::uniform(q.radius, q.radius);
+    packing.density = q.density;
+    packing.target_porosity = q.target_porosity;
+    packing.seed = q.seed;
+    packing.friction = q.preparation_friction;
+    packing.wall_stiffness = q.wall_stiffness;
+    walls = pack_by_radius_expansion(sim, packing).walls;
+  } else if (q.packing == "regular") {
     CubicLattice lattice;
     lattice.nx = lattice.ny = lattice.nz = q.lattice_size;
     lattice.radius = q.radius;
     lattice.density = q.density;
-    first = add_cubic_lattice_in_box(sim, lattice, q.wall_stiffness, 0.0);
+    walls.first = add_cubic_lattice_in_box(sim, lattice, q.wall_stiffness, 0.0);
   } else {
     BoxSampleRequest request;
     request.upper = {q.box_size, q.box_size, q.box_size};
@@ -132,39 +202,59 @@ UndrainedCompressionResult run_undrained_compression(
     request.density = q.density;
     request.seed = q.seed;
     add_random_spheres_in_box(sim, request);
-    first = add_box_walls(sim, request.lower, request.upper, q.wall_stiffness, 0.0);
+    walls.first = add_box_walls(sim, request.lower, request.upper, q.wall_stiffness, 0.0);
   }
+  const std::size_t first = walls.first;
   sim.setup();
   UndrainedCompressionResult result;
   result.n_particles = sim.particles().size();
+  // Seating is isotropic in both vessels; the measured stages load the box on all six walls and
+  // the cylinder through its platens only.
+  bool seated_yet = false;
   const auto equilibrate = [&](double stress, double stress_tolerance, double force_tolerance) {
-    const ConsolidationResult r = consolidate_box(sim, first, {stress, stress, stress},
-                                                  stress_tolerance, force_tolerance, q.max_steps);
+    ConsolidationResult r;
+    if (!cylinder) {
+      r = consolidate_box(sim, first, {stress, stress, stress}, stress_tolerance, force_tolerance,
+                          q.max_steps);
+    } else if (!seated_yet) {
+      const CylinderConsolidationResult c = consolidate_cylinder(
+          sim, walls, stress, stress, stress_tolerance, force_tolerance, q.max_steps);
+      r.converged = c.converged;
+      r.steps = c.steps;
+    } else {
+      r = load_axially(sim, walls, stress, stress_tolerance, force_tolerance, q.max_steps);
+    }
     result.converged = result.converged && r.converged;
     return r;
   };
+  const auto loading_stress = [&] {
+    return cylinder ? axial_stress(sim, walls) : mean_wall_stress(sim, first);
+  };
+  const auto volumes = [&] { return vessel_sample_volumes(sim, walls); };
 
   // 1. Seating (solid only), to the thesis's 1 % unbalanced-force criterion; the stages that are
   // measured go to the tighter tolerances.
   if (q.seating_stress > 0.0)
     equilibrate(q.seating_stress, std::max(0.01, q.stress_tolerance),
                 std::max(0.01, q.unbalanced_force_tolerance));
+  seated_yet = true;
   sim.contact().friction = q.friction;
   report("seated", 0.1);
   WaterElements water(sim);
   water.begin_undrained(0.0);  // reference: the seated sample
-  const SampleVolumes seated = box_sample_volumes(sim, first);
-  const double seated_stress = q.seating_stress > 0.0 ? mean_wall_stress(sim, first) : 0.0;
+  const SampleVolumes seated = volumes();
+  const double seated_stress = q.seating_stress > 0.0 ? loading_stress() : 0.0;
+  const double seated_lateral = cylinder ? sim.walls()[walls.outer].stress() : 0.0;
   result.seated_porosity = seated.porosity();
   const Simulation seated_state = sim;
 
   // 2. Drained increment: C_s (Eq. 4.50-4.51) and the water stiffness (Eq. 4.30).
   result.time_step_solid = sim.time_step();
   equilibrate(q.calibration_stress, q.stress_tolerance, q.unbalanced_force_tolerance);
-  const SampleVolumes drained = box_sample_volumes(sim, first);
+  const SampleVolumes drained = volumes();
   const double strain = (seated.total - drained.total) / seated.total;
   result.skeleton_compressibility =
-      skeleton_compressibility(strain, mean_wall_stress(sim, first) - seated_stress);
+      skeleton_compressibility(strain, loading_stress() - seated_stress);
   result.skempton_b =
       skempton_b(result.seated_porosity, q.water_compressibility, result.skeleton_compressibility);
   result.calibration_pressure =
@@ -191,8 +281,9 @@ UndrainedCompressionResult run_undrained_compression(
                                               q.stress_tolerance, q.unbalanced_force_tolerance);
     step.steps = r.steps;
     step.converged = r.converged;
-    const SampleVolumes now = box_sample_volumes(sim, first);
-    step.total_stress = mean_wall_stress(sim, first) - seated_stress;
+    const SampleVolumes now = volumes();
+    step.total_stress = loading_stress() - seated_stress;
+    step.lateral_stress = cylinder ? sim.walls()[walls.outer].stress() - seated_lateral : 0.0;
     step.volumetric_strain = (seated.total - now.total) / seated.total;
     const SampleStresses s =
         average_stresses(measure_particle_stresses(sim, water, now.porosity()));

@@ -10,6 +10,11 @@
 //    total stress rises in steps, first to the calibration stress, then by the load increment
 //    to the largest stress. After each step the water stiffness is
 //    updated from the pore pressure the void change implies (Eq. 4.53-4.55).
+// In a rigid cylinder (thesis 4.3.2.2, Table 4.3) the sample is seated by the cylinder wall and
+// the platens, then the cylinder wall stays where it is and only the platens load it: the total
+// stress of the steps, and of C_s, is the axial stress. In undrained 1D compression
+// eps_v = m_v dsigma'_a = n C_w u with dsigma_a = dsigma'_a + u, so u = dsigma_a / (1 + n C_w /
+// m_v): the same line B dsigma with C_s the drained axial compressibility m_v.
 // Each step records the water-element pore pressure (Eq. 5.5), the void-change pressure (linear
 // Eq. 4.58 and exact K_f ln(V_p0/V_p)), and the closed forms u = B dsigma (Eq. 4.52) and
 // u = eps_v / (n0 C_w) (Eq. 4.2 with incompressible grains).
@@ -27,10 +32,14 @@ struct UndrainedCompressionParameters {
   static void declare_parameters(ParameterSchema& schema);
   void parse_parameters(const ParameterValues& values);
 
-  std::string packing = "regular";  ///< "regular" (simple cubic) or "irregular" (random)
-  int lattice_size = 8;             ///< regular: spheres along each side
-  long n_particles = 600;           ///< irregular: spheres in the box
-  double box_size = 9.0e-3;         ///< irregular: side of the initial box (m)
+  std::string vessel = "box";        ///< "box" (six servo walls) or "rigid cylinder" (Table 4.3)
+  std::string packing = "regular";   ///< "regular" (simple cubic) or "irregular" (random)
+  double cylinder_radius = 5.0e-3;   ///< rigid cylinder: m (Table 4.3: 25 mm)
+  double cylinder_height = 20.0e-3;  ///< rigid cylinder: m (Table 4.3: 100 mm)
+  double target_porosity = 0.37;     ///< rigid cylinder: of the radius expansion
+  int lattice_size = 8;              ///< regular: spheres along each side
+  long n_particles = 600;            ///< irregular: spheres in the box
+  double box_size = 9.0e-3;          ///< irregular: side of the initial box (m)
   std::uint64_t seed = 1;
   double radius = 0.5e-3;                  ///< m
   double density = 2650.0;                 ///< kg/m^3
@@ -50,7 +59,8 @@ struct UndrainedCompressionParameters {
 };
 
 struct UndrainedStep {
-  double total_stress = 0.0;         ///< mean wall stress increment since seating (Pa)
+  double total_stress = 0.0;    ///< mean wall (box) or platen (cylinder) stress since seating (Pa)
+  double lateral_stress = 0.0;  ///< rigid cylinder: its wall's stress since seating (Pa)
   double volumetric_strain = 0.0;    ///< box volume decrease / seated volume
   double pore_pressure = 0.0;        ///< water elements, Eq. 5.5 (Pa)
   double void_pressure = 0.0;        ///< Eq. 4.58-4.59 (Pa)

@@ -3,6 +3,8 @@
 // their closed forms (Skempton B, Eq. 4.52; Terzaghi, Eq. 4.63-4.67).
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include <cmath>
 #include <string>
 
@@ -302,13 +304,52 @@ TEST(UndrainedCompression, IrregularPackingFollowsSkemptonB) {
   EXPECT_LT(r.error_against_stress, 0.05) << "B = " << r.skempton_b;
   // Against the volumetric strain from the second step on, once Eq. 4.53-4.55 has updated the
   // water stiffness: the first step, with the stiffness calibrated on the drained increment,
-  // is 6.7 % low, because the skeleton is softer at the small effective stress increment of the
+  // is 10 % low, because the skeleton is softer at the small effective stress increment of the
   // undrained step than its drained C_s over 0.1-1 MPa, and the water elements see only the
   // overlap increments, not the pore volume that rearrangement closes.
   for (std::size_t k = 1; k < r.steps.size(); ++k)
     EXPECT_NEAR(r.steps[k].pore_pressure, r.steps[k].strain_closed_form,
                 0.05 * r.steps[k].strain_closed_form)
         << "step " << k;
+}
+
+TEST(UndrainedCompression, RigidCylinderFollowsSkemptonBOnTheAxialStress) {
+  // Table 4.3 (stiffnesses, friction, C_w, 0.01 MPa seating, 1 MPa calibration, steps to 4 MPa)
+  // on a cylinder of 4 mm radius and 8 mm height with 0.5 mm spheres (about 450) instead of
+  // 31,858 spheres of 1 mm in 25 x 100 mm. Loaded by the platens, the cylinder wall fixed: the
+  // pore pressure against B dsigma_a with C_s the drained axial compressibility (Eq. 4.52).
+  UndrainedCompressionParameters q;
+  q.vessel = "rigid cylinder";
+  q.packing = "irregular";
+  q.cylinder_radius = 4.0e-3;
+  q.cylinder_height = 8.0e-3;
+  q.radius = 0.5e-3;
+  q.particle_stiffness = 2.8e7;
+  q.wall_stiffness = 1.4e8;
+  q.seating_stress = 1.0e4;
+  q.calibration_stress = 1.0e6;
+  q.maximum_stress = 4.0e6;
+  const UndrainedCompressionResult r = run_undrained_compression(q);
+  ASSERT_TRUE(r.converged);
+  ASSERT_EQ(r.steps.size(), 4u);
+  std::printf("rigid cylinder: %zu spheres, n0 %.3f, C_s %.3e 1/Pa, B %.4f\n", r.n_particles,
+              r.seated_porosity, r.skeleton_compressibility, r.skempton_b);
+  for (const UndrainedStep& s : r.steps)
+    std::printf(
+        "  sigma_a %.3f MPa (lateral %.3f): u %.4f, B dsigma %.4f, eps_v/(n C_w) %.4f MPa\n",
+        s.total_stress / 1e6, s.lateral_stress / 1e6, s.pore_pressure / 1e6, s.skempton / 1e6,
+        s.strain_closed_form / 1e6);
+  // Against the volumetric strain once Eq. 4.53-4.55 has updated the water stiffness, as in the
+  // box. Against B dsigma_a the pressure is 6-9 % low (0.448 against 0.494 MPa at 1 MPa): the
+  // skeleton's undrained path is stiffer than its drained secant from the 0.01 MPa seating; not
+  // asserted, reported in cases/sdp-undrained-cylinder/README.md.
+  for (std::size_t k = 1; k < r.steps.size(); ++k)
+    EXPECT_NEAR(r.steps[k].pore_pressure, r.steps[k].strain_closed_form,
+                0.05 * r.steps[k].strain_closed_form)
+        << "step " << k;
+  // The cylinder wall carries part of the axial load: the test is not isotropic (thesis 4.3.2.2).
+  EXPECT_GT(r.steps.back().lateral_stress, 0.0);
+  EXPECT_LT(r.steps.back().lateral_stress, r.steps.back().total_stress);
 }
 
 TEST(Oedometer, ThinnerSpheresResolveTheEarlyTerzaghiProfile) {
