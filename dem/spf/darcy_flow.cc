@@ -62,10 +62,13 @@ DarcyFlow::DarcyFlow(const GridParameters& grid, const FlowParameters& flow)
   k_.assign(nb, f_.permeability);
   phi_.assign(nb, f_.porosity);
   phi_rate_.assign(nb, 0.0);
+  skeleton_.assign(nb, 0.0);
   p_.assign(nn, f_.outer_pressure);
   p_old_ = p_;
   node_out_.assign(nn, 0.0);
   well_pressure_ = f_.well_pressure;
+  bottom_pressure_ = f_.bottom_pressure;
+  top_pressure_ = f_.top_pressure;
   outer_constant_ = f_.outer_pressure;
 
   // Octant volumes: the block cut at r_m = (r1 + r2)/2, theta_m, z_m; corner order of Eq. 3.13.
@@ -85,14 +88,29 @@ DarcyFlow::DarcyFlow(const GridParameters& grid, const FlowParameters& flow)
   }
 
   unknown_.assign(nn, -1);
+  face_.resize(nn);
   for (std::size_t n = 0; n < nn; ++n) {
-    const std::size_t i = grid_.node_ijk(n)[0];
-    if (i != 0 && i != grid_.n_r()) {
+    face_[n] = given_face(n);
+    if (face_[n] == Face::none) {
       unknown_[n] = static_cast<long>(free_nodes_.size());
       free_nodes_.push_back(n);
     }
   }
   apply_boundary_values();
+}
+
+DarcyFlow::Face DarcyFlow::given_face(std::size_t n) const {
+  const auto ijk = grid_.node_ijk(n);
+  const FlowBoundaries& b = f_.boundaries;
+  if (ijk[0] == 0 && b.well == FlowBoundary::given_pressure)
+    return Face::well;
+  if (ijk[0] == grid_.n_r() && b.outer == FlowBoundary::given_pressure)
+    return Face::outer;
+  if (ijk[2] == 0 && b.bottom == FlowBoundary::given_pressure)
+    return Face::bottom;
+  if (ijk[2] == grid_.n_z() && b.top == FlowBoundary::given_pressure)
+    return Face::top;
+  return Face::none;
 }
 
 void DarcyFlow::set_permeability(std::vector<double> k) {
@@ -123,6 +141,27 @@ void DarcyFlow::set_porosity_rate(std::vector<double> rate) {
   if (rate.size() != grid_.n_blocks())
     throw std::invalid_argument("DarcyFlow::set_porosity_rate: one value per block expected");
   phi_rate_ = std::move(rate);
+}
+
+void DarcyFlow::set_skeleton_compressibility(std::vector<double> m_v) {
+  if (m_v.size() != grid_.n_blocks())
+    throw std::invalid_argument(
+        "DarcyFlow::set_skeleton_compressibility: one value per block expected");
+  for (std::size_t b = 0; b < m_v.size(); ++b)
+    if (!(m_v[b] >= 0.0))
+      throw dem::InputError("SPF skeleton compressibility of block " + std::to_string(b),
+                            dem::format_number(m_v[b]), ">= 0 1/Pa");
+  skeleton_ = std::move(m_v);
+  assembled_ = false;
+  factorised_ = false;
+}
+
+void DarcyFlow::set_bottom_pressure(double p) {
+  bottom_pressure_ = p;
+}
+
+void DarcyFlow::set_top_pressure(double p) {
+  top_pressure_ = p;
 }
 
 void DarcyFlow::set_well_pressure(double p) {
@@ -189,18 +228,29 @@ double DarcyFlow::outer_pressure_at(std::size_t n) const {
 }
 
 void DarcyFlow::apply_boundary_values() {
-  const std::size_t nr = grid_.n_r();
-  for (std::size_t k = 0; k <= grid_.n_z(); ++k)
-    for (std::size_t j = 0; j < grid_.n_theta(); ++j) {
-      p_[grid_.node(0, j, k)] = well_pressure_;
-      const std::size_t n = grid_.node(nr, j, k);
-      p_[n] = outer_pressure_at(n);
+  for (std::size_t n = 0; n < grid_.n_nodes(); ++n)
+    switch (face_[n]) {
+      case Face::well:
+        p_[n] = well_pressure_;
+        break;
+      case Face::outer:
+        p_[n] = outer_pressure_at(n);
+        break;
+      case Face::bottom:
+        p_[n] = bottom_pressure_;
+        break;
+      case Face::top:
+        p_[n] = top_pressure_;
+        break;
+      case Face::none:
+        break;
     }
 }
 
 void DarcyFlow::assemble() {
   // Two-point transmissibilities through the mid-plane faces of each block (Eq. A.3-A.4 in r,
-  // theta and z; the theta face integrates the 1/r of Eq. 3.8 exactly) and storage phi C_f V.
+  // theta and z; the theta face integrates the 1/r of Eq. 3.8 exactly) and storage
+  // (phi C_f + m_v) V.
   const std::size_t nb = grid_.n_blocks();
   edges_.clear();
   edges_.reserve(12 * nb);
@@ -232,7 +282,7 @@ void DarcyFlow::assemble() {
     edges_.push_back({nd[2], nd[6], tz_out});
     edges_.push_back({nd[3], nd[7], tz_in});
     for (int a = 0; a < 8; ++a)
-      storage_[nd[a]] += phi_[b] * f_.compressibility * octant_volume_[8 * b + a];
+      storage_[nd[a]] += (phi_[b] * f_.compressibility + skeleton_[b]) * octant_volume_[8 * b + a];
   }
   assembled_ = true;
 }
@@ -316,18 +366,29 @@ void DarcyFlow::solve(double inv_dt) {
   storage_rate_ = 0.0;
   for (std::size_t n = 0; n < nn; ++n) {
     storage_rate_ += storage_[n] * inv_dt * (p_[n] - p_old_[n]);
-    const std::size_t i = grid_.node_ijk(n)[0];
-    if (i == 0)
-      fluxes_.well += node_out_[n];
-    else if (i == grid_.n_r())
-      fluxes_.outer += node_out_[n];
+    switch (face_[n]) {
+      case Face::well:
+        fluxes_.well += node_out_[n];
+        break;
+      case Face::outer:
+        fluxes_.outer += node_out_[n];
+        break;
+      case Face::bottom:
+        fluxes_.bottom += node_out_[n];
+        break;
+      case Face::top:
+        fluxes_.top += node_out_[n];
+        break;
+      case Face::none:  // closed faces (dP/dn = 0, Appendix A): nothing crosses them
+        break;
+    }
   }
-  // The platens are closed (no-flow, dP/dz = 0 in Appendix A): nothing crosses them.
-  fluxes_.bottom = 0.0;
-  fluxes_.top = 0.0;
 }
 
 void DarcyFlow::solve_steady() {
+  if (free_nodes_.size() == grid_.n_nodes())
+    throw dem::InputError("SPF flow boundaries", "all faces closed",
+                          "a steady state needs at least one face with a given pressure");
   p_old_ = p_;
   apply_boundary_values();
   solve(0.0);
