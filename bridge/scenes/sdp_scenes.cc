@@ -143,7 +143,7 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
   const dem::sdp::OedometerParameters q = read_oedometer(prm);
   context.log("SDP oedometer consolidation, " + std::to_string(q.nx) + " x " +
               std::to_string(q.ny) + " x " + std::to_string(q.n_layers) +
-              " simple cubic spheres, dissipation " + q.dissipation);
+              " simple cubic spheres, dissipation " + q.dissipation + ", targets " + q.targets);
   auto progress = context.progress("oedometer", "%", 100);
   const auto t0 = std::chrono::steady_clock::now();
   const dem::sdp::OedometerResult r =
@@ -154,20 +154,29 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
   context.timer().add("cycling",
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
 
+  const bool grid = q.targets == "darcy grid";
   CsvTable table;
   table.columns = {"time factor [1]", "time [s]", "settlement [m]", "settlement Terzaghi [m]"};
   for (int l = 0; l < q.n_layers; ++l) {
     table.columns.push_back("layer " + std::to_string(l + 1) + " u/u0 DEM [1]");
     table.columns.push_back("layer " + std::to_string(l + 1) + " u/u0 Terzaghi [1]");
+    if (grid)
+      table.columns.push_back("layer " + std::to_string(l + 1) + " u/u0 grid [1]");
   }
   table.columns.push_back("iterations [1]");
+  if (grid)
+    table.columns.push_back("coupling passes [1]");
   for (const auto& s : r.states) {
     std::vector<double> row{s.time_factor, s.time, s.settlement, s.settlement_exact};
     for (std::size_t l = 0; l < s.layer_target.size(); ++l) {
       row.push_back(s.layer_pressure_ratio[l]);
       row.push_back(s.layer_target[l]);
+      if (grid)
+        row.push_back(s.layer_grid[l]);
     }
     row.push_back(s.iterations);
+    if (grid)
+      row.push_back(s.coupling_passes);
     table.rows.push_back(row);
   }
   context.write_csv("oedometer.csv", table);
@@ -184,6 +193,8 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
   res["final_settlement_m"] = r.final_settlement;
   res["max_layer_pressure_error"] = r.pressure_error;
   res["max_settlement_error"] = r.settlement_error;
+  if (grid)
+    res["volume_balance_error"] = r.volume_balance_error;
   context.log("m_v = " + dem::format_number(r.volume_compressibility * 1e6) +
               " m^2/MN, B = " + dem::format_number(r.skempton_b) +
               ", u_i = " + dem::format_number(r.initial_pore_pressure) + " Pa (B dsigma " +
@@ -211,6 +222,9 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
         {"oedometer.csv", "time [s]", name + " u/u0 Terzaghi [1]", name + " Terzaghi", "-"});
     layers.series.push_back(
         {"oedometer.csv", "time [s]", name + " u/u0 DEM [1]", name + " DEM", "o"});
+    if (grid)
+      layers.series.push_back(
+          {"oedometer.csv", "time [s]", name + " u/u0 grid [1]", name + " grid", "x"});
   }
   context.plot("layer_pore_pressures", layers);
 }
@@ -221,7 +235,8 @@ std::vector<Scene> sdp_scenes() {
   return {{"sdp-undrained-compression",
            "SDP water elements: isotropic undrained compression against Skempton B",
            declare_undrained, run_undrained, check_undrained},
-          {"sdp-oedometer", "SDP water elements: oedometer consolidation with Terzaghi targets",
+          {"sdp-oedometer",
+           "SDP water elements: oedometer consolidation, targets from Terzaghi or the Darcy grid",
            declare_oedometer, run_oedometer_scene, check_oedometer}};
 }
 

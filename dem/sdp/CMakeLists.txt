@@ -9,4 +9,4 @@ add_library(sandbridge_sdp
   oedometer.cc
 )
 target_include_directories(sandbridge_sdp PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(sandbridge_sdp PUBLIC sandbridge_dem PRIVATE sandbridge_warnings)
+target_link_libraries(sandbridge_sdp PUBLIC sandbridge_dem sandbridge_spf PRIVATE sandbridge_warnings)

@@ -11,6 +11,7 @@
 #include "dem/sdp/terzaghi.h"
 #include "dem/sdp/water_element.h"
 #include "dem/sdp/water_elements.h"
+#include "dem/spf/darcy_flow.h"
 
 namespace sandbridge::dem::sdp {
 
@@ -61,6 +62,40 @@ ConsolidationResult load_through_top(Simulation& sim, std::size_t first, double 
   return r;
 }
 
+/// The Darcy column's nodes and blocks grouped by drainage layer, `per_layer` blocks in z each.
+struct LayeredColumn {
+  const spf::CylindricalGrid& grid;
+  std::size_t per_layer;
+
+  std::size_t layer_of_block(std::size_t b) const { return grid.block_ijk(b)[2] / per_layer; }
+
+  /// Nodal pressures from layer pressures: a layer's own inside it, the mean of the two on an
+  /// interface; the base and the top take their layer's.
+  std::vector<double> layered_pressure(const std::vector<double>& layer) const {
+    std::vector<double> p(grid.n_nodes());
+    for (std::size_t n = 0; n < p.size(); ++n) {
+      const std::size_t k = grid.node_ijk(n)[2];
+      const std::size_t below = k == 0 ? 0 : (k - 1) / per_layer;
+      const std::size_t above = std::min(k / per_layer, layer.size() - 1);
+      p[n] = 0.5 * (layer[below] + layer[above]);
+    }
+    return p;
+  }
+
+  /// Layer means of the nodal profile, linear in z between node levels (the trapezoidal rule,
+  /// the same weights as the grid's vertex-centred storage).
+  std::vector<double> layer_means(const std::vector<double>& nodal) const {
+    std::vector<double> level(grid.n_z() + 1, 0.0);
+    const double per_level = static_cast<double>(grid.n_theta() * (grid.n_r() + 1));
+    for (std::size_t n = 0; n < nodal.size(); ++n)
+      level[grid.node_ijk(n)[2]] += nodal[n] / per_level;
+    std::vector<double> mean(grid.n_z() / per_layer, 0.0);
+    for (std::size_t k = 0; k < grid.n_z(); ++k)
+      mean[k / per_layer] += 0.5 * (level[k] + level[k + 1]) / static_cast<double>(per_layer);
+    return mean;
+  }
+};
+
 }  // namespace
 
 void OedometerParameters::declare_parameters(ParameterSchema& s) {
@@ -93,6 +128,26 @@ void OedometerParameters::declare_parameters(ParameterSchema& s) {
                       "direct: each particle's water stiffness from Eq. 4.46 with beta = its "
                       "layer's target; iterated: each layer's beta corrected until its DEM pore "
                       "pressure meets the target (Eq. 4.48-4.49).");
+  s.declare_selection(
+      "dissipation targets", "terzaghi", {"terzaghi", "darcy grid"},
+      "terzaghi: each layer's target is the layer mean of Eq. 4.63; darcy grid: the targets come "
+      "from the SPF Darcy grid (Eq. 3.10, closed base and sides, drained top), which starts from "
+      "the DEM's layer pore pressures and takes each layer's measured volume change as its "
+      "d(phi)/dt source.");
+  s.declare_integer("grid blocks per layer", 4, 1, 10000,
+                    "Darcy grid: blocks in the height of one drainage layer.");
+  s.declare_integer("grid steps per interval", 4, 1, 100000,
+                    "Darcy grid: implicit Euler steps between two consecutive time factors "
+                    "(the first interval starts at T_v = 0).");
+  s.declare_integer("coupling iterations", 10, 1, 1000,
+                    "Darcy grid: largest number of fixed-stress passes (grid step and DEM "
+                    "equilibrium) per grid step.");
+  s.declare_real("coupling tolerance", 1.0e-3, 0.0, 1.0, "1",
+                 "Darcy grid: a step is converged when no layer's grid pressure changes by more "
+                 "than this fraction of u_i between two passes.");
+  s.declare_real("viscosity", 1.0e-3, 1e-9, 1e6, "Pa s",
+                 "Darcy grid: fluid viscosity mu; the grid's permeability is k mu / gamma_w, so "
+                 "the flow depends on the hydraulic conductivity only.");
   s.declare_real("target tolerance", 0.005, 0.0, 1.0, "1",
                  "Relative tolerance on each layer's pore pressure ratio (Eq. 4.49).");
   s.declare_integer("target iterations", 40, 1, 10000,
@@ -124,6 +179,12 @@ void OedometerParameters::parse_parameters(const ParameterValues& given) {
   water_unit_weight = v.get_real("water unit weight");
   time_factors = parse_time_factors(v.full_path("time factors"), v.get_text("time factors"));
   dissipation = v.get_text("dissipation");
+  targets = v.get_text("dissipation targets");
+  grid_blocks_per_layer = static_cast<int>(v.get_integer("grid blocks per layer"));
+  grid_steps_per_interval = static_cast<int>(v.get_integer("grid steps per interval"));
+  coupling_iterations = static_cast<int>(v.get_integer("coupling iterations"));
+  coupling_tolerance = v.get_real("coupling tolerance");
+  viscosity = v.get_real("viscosity");
   target_tolerance = v.get_real("target tolerance");
   max_target_iterations = static_cast<int>(v.get_integer("target iterations"));
   stress_tolerance = v.get_real("stress tolerance");
@@ -245,71 +306,216 @@ OedometerResult run_oedometer(const OedometerParameters& q,
     return r;
   };
 
-  // Dissipation with prescribed Terzaghi targets.
+  // Dissipation: the water stiffness of each layer is reduced (Eq. 4.46) until the layer's DEM
+  // pore pressure meets its target, from Terzaghi or from the Darcy grid.
   water.begin_dissipation();
   const double d = result.height;  // drained at the top only
   std::vector<double> times{0.0};
   times.insert(times.end(), q.time_factors.begin(), q.time_factors.end());
-  std::vector<double> layer_beta(static_cast<std::size_t>(q.n_layers), 1.0);
-  for (std::size_t k = 0; k < times.size(); ++k) {
-    OedometerState state;
-    state.time_factor = times[k];
-    state.time = times[k] * d * d / result.consolidation_coefficient;
+  const auto terzaghi_targets = [&](double t_v) {
+    std::vector<double> t;
     for (int l = 0; l < q.n_layers; ++l) {
       const double top = static_cast<double>(q.n_layers - 1 - l) / q.n_layers;
       const double bottom = static_cast<double>(q.n_layers - l) / q.n_layers;
-      state.layer_target.push_back(
-          std::clamp(terzaghi_layer_pressure_ratio(top, bottom, times[k]), 0.0, 1.0));
+      t.push_back(std::clamp(terzaghi_layer_pressure_ratio(top, bottom, t_v), 0.0, 1.0));
     }
-    state.converged = true;
-    if (k > 0) {
-      // First trial beta = target (Eq. 4.48); "iterated" then rescales each layer's beta by
-      // target / DEM ratio until Eq. 4.49 holds in every layer (the DEM ratio is close to
-      // proportional to the layer's own beta; its neighbours' betas enter through the shared
-      // contacts).
+    return t;
+  };
+  std::vector<double> layer_beta(static_cast<std::size_t>(q.n_layers), 1.0);
+  // First trial beta = target (Eq. 4.48), or with `warm` the current beta rescaled by target /
+  // DEM ratio (a grid step moves the targets little); "iterated" then rescales each layer's beta
+  // by target / DEM ratio until Eq. 4.49 holds in every layer (the DEM ratio is close to
+  // proportional to the layer's own beta; its neighbours' betas enter through the shared
+  // contacts).
+  const auto meet_targets = [&](const std::vector<double>& targets, bool warm,
+                                OedometerState& state) {
+    if (warm) {
+      const std::vector<double> ratio = layer_ratios();
       for (std::size_t l = 0; l < layer_beta.size(); ++l)
-        layer_beta[l] = state.layer_target[l];
-      const int max_iterations = q.dissipation == "iterated" ? q.max_target_iterations : 1;
-      for (int it = 1; it <= max_iterations; ++it) {
-        std::vector<double> beta(sim.particles().size());
-        for (std::size_t i = 0; i < beta.size(); ++i)
-          beta[i] = layer_beta[static_cast<std::size_t>(layer_of(i))];
-        water.set_dissipation(beta);  // Eq. 4.46
-        const ConsolidationResult r = load_through_top(sim, first, loaded, q);
-        state.steps += r.steps;
-        state.iterations = it;
-        state.converged = state.converged && r.converged;
-        if (it == max_iterations)
-          break;
-        const std::vector<double> ratio = layer_ratios();
-        bool met = true;
-        for (std::size_t l = 0; l < layer_beta.size(); ++l) {
-          const double target = state.layer_target[l];
-          if (std::abs(ratio[l] - target) <= q.target_tolerance * target)
-            continue;
-          met = false;
-          if (ratio[l] > 0.0)
-            layer_beta[l] = std::clamp(layer_beta[l] * target / ratio[l], 0.0, 1.0);
-        }
-        if (met)
-          break;
-      }
-      result.converged = result.converged && state.converged;
+        if (ratio[l] > 0.0)
+          layer_beta[l] = std::clamp(layer_beta[l] * targets[l] / ratio[l], 0.0, 1.0);
+    } else {
+      layer_beta = targets;
     }
+    const int max_iterations = q.dissipation == "iterated" ? q.max_target_iterations : 1;
+    for (int it = 1; it <= max_iterations; ++it) {
+      std::vector<double> beta(sim.particles().size());
+      for (std::size_t i = 0; i < beta.size(); ++i)
+        beta[i] = layer_beta[static_cast<std::size_t>(layer_of(i))];
+      water.set_dissipation(beta);  // Eq. 4.46
+      const ConsolidationResult r = load_through_top(sim, first, loaded, q);
+      state.steps += r.steps;
+      ++state.iterations;
+      state.converged = state.converged && r.converged;
+      if (it == max_iterations)
+        break;
+      const std::vector<double> ratio = layer_ratios();
+      bool met = true;
+      for (std::size_t l = 0; l < layer_beta.size(); ++l) {
+        const double target = targets[l];
+        if (std::abs(ratio[l] - target) <= q.target_tolerance * target)
+          continue;
+        met = false;
+        if (ratio[l] > 0.0)
+          layer_beta[l] = std::clamp(layer_beta[l] * target / ratio[l], 0.0, 1.0);
+      }
+      if (met)
+        break;
+    }
+  };
+  const auto record = [&](OedometerState& state, double t_v) {
+    state.time_factor = t_v;
+    state.time = t_v * d * d / result.consolidation_coefficient;
+    state.layer_target = terzaghi_targets(t_v);
     state.layer_pressure_ratio = layer_ratios();
-    for (std::size_t l = 0; l < layer_beta.size(); ++l)
+    for (std::size_t l = 0; l < state.layer_target.size(); ++l)
       result.pressure_error = std::max(
           result.pressure_error, std::abs(state.layer_pressure_ratio[l] - state.layer_target[l]));
     state.settlement = z_top0 - sim.walls()[first + 5].point.z;
     state.settlement_exact =
-        result.final_settlement * terzaghi_average_consolidation(times[k]);  // Eq. 4.66
+        result.final_settlement * terzaghi_average_consolidation(t_v);  // Eq. 4.66
     result.settlement_error =
         std::max(result.settlement_error,
                  std::abs(state.settlement - state.settlement_exact) / result.final_settlement);
+    result.converged = result.converged && state.converged;
     result.states.push_back(state);
-    report("T_v = " + format_number(times[k]),
-           0.25 + 0.75 * static_cast<double>(k + 1) / static_cast<double>(times.size()));
+    report("T_v = " + format_number(t_v), 0.25 + 0.75 * static_cast<double>(result.states.size()) /
+                                                     static_cast<double>(times.size()));
+  };
+
+  if (q.targets == "terzaghi") {
+    for (std::size_t k = 0; k < times.size(); ++k) {
+      OedometerState state;
+      state.converged = true;
+      if (k > 0)
+        meet_targets(terzaghi_targets(times[k]), false, state);
+      record(state, times[k]);
+    }
+    return result;
   }
+
+  // Darcy grid over the sample: one annulus block across with the sample's cross-section,
+  // `grid blocks per layer` blocks per layer in z; base and sides closed, top drained (p = 0).
+  const std::size_t n_layers = static_cast<std::size_t>(q.n_layers);
+  const std::size_t per_layer = static_cast<std::size_t>(q.grid_blocks_per_layer);
+  spf::GridParameters g;
+  g.inner_radius = std::sqrt(area / M_PI);
+  g.outer_radius = std::sqrt(2.0 * area / M_PI);  // pi (R_0^2 - R_i^2) = area
+  g.bottom = z_bottom;
+  g.height = result.height;
+  g.n_r = 1;
+  g.n_theta = 3;
+  g.n_z = q.n_layers * q.grid_blocks_per_layer;
+  g.spacing = spf::RadialSpacing::uniform;
+  spf::FlowParameters f;
+  f.viscosity = q.viscosity;
+  f.compressibility = q.water_compressibility;
+  f.permeability = q.conductivity * q.viscosity / q.water_unit_weight;  // k/mu = K / gamma_w
+  f.porosity = box_sample_volumes(sim, first).porosity();
+  f.boundaries = {spf::FlowBoundary::no_flow, spf::FlowBoundary::no_flow,
+                  spf::FlowBoundary::no_flow, spf::FlowBoundary::given_pressure};
+  f.top_pressure = 0.0;
+  spf::DarcyFlow flow(g, f);
+  const LayeredColumn column{flow.grid(), per_layer};
+  const double m_v = result.volume_compressibility;
+  flow.set_skeleton_compressibility(std::vector<double>(flow.grid().n_blocks(), m_v));
+  flow.set_pressure(column.layered_pressure(result.initial_layer_pressure));
+
+  const auto grid_ratios = [&]() {
+    std::vector<double> r = column.layer_means(flow.pressure());
+    for (std::size_t l = 0; l < n_layers; ++l)
+      r[l] /= result.initial_layer_pressure[l];
+    return r;
+  };
+  // Layer thicknesses between the walls and the midpoints between the centroids of adjacent
+  // layers: each sphere owns the void of its cell up to half way to its neighbours (the cells
+  // over which its pore pressure, Eq. 5.2, is measured).
+  const auto layer_heights = [&]() {
+    std::vector<double> centre(n_layers, 0.0), count(n_layers, 0.0);
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+      centre[static_cast<std::size_t>(layer_of(i))] += sim.particles().z[i];
+      count[static_cast<std::size_t>(layer_of(i))] += 1.0;
+    }
+    std::vector<double> h(n_layers);
+    double below = sim.walls()[first + 4].point.z;
+    for (std::size_t l = 0; l < n_layers; ++l) {
+      const double above = l + 1 < n_layers
+                               ? 0.5 * (centre[l] / count[l] + centre[l + 1] / count[l + 1])
+                               : sim.walls()[first + 5].point.z;
+      h[l] = above - below;
+      below = above;
+    }
+    return h;
+  };
+  const std::vector<double> h0 = layer_heights();
+  const std::vector<double> grid0 = column.layer_means(flow.pressure());
+  // Fixed-stress source per layer, (d(phi)_DEM - m_v dp_grid) / dt: from the last pass, and
+  // carried into the next step as its first guess.
+  std::vector<double> correction(n_layers, 0.0);
+  double outflow = 0.0;
+  {
+    OedometerState state;
+    state.converged = true;
+    state.layer_grid = grid_ratios();
+    record(state, 0.0);
+  }
+  for (std::size_t k = 1; k < times.size(); ++k) {
+    OedometerState state;
+    state.converged = true;
+    const double dt = (times[k] - times[k - 1]) * d * d / result.consolidation_coefficient /
+                      q.grid_steps_per_interval;
+    for (int step = 0; step < q.grid_steps_per_interval; ++step) {
+      const std::vector<double> p_start = flow.pressure();
+      const double t_start = flow.time();
+      const std::vector<double> grid_start = column.layer_means(p_start);
+      const std::vector<double> h_start = layer_heights();
+      std::vector<double> previous;
+      bool coupled = q.coupling_iterations == 1;  // one pass: staggered, the source lags a step
+      for (int pass = 1; pass <= q.coupling_iterations; ++pass) {
+        flow.set_pressure(p_start);
+        flow.set_time(t_start);
+        std::vector<double> rate(flow.grid().n_blocks());
+        for (std::size_t b = 0; b < rate.size(); ++b)
+          rate[b] = correction[column.layer_of_block(b)];
+        flow.set_porosity_rate(rate);  // Eq. 3.10, right side
+        flow.advance(dt);
+        const std::vector<double> grid = column.layer_means(flow.pressure());
+        std::vector<double> targets(n_layers);
+        for (std::size_t l = 0; l < n_layers; ++l)
+          targets[l] = std::clamp(grid[l] / result.initial_layer_pressure[l], 0.0, 1.0);
+        meet_targets(targets, true, state);
+        ++state.coupling_passes;
+        const std::vector<double> h = layer_heights();
+        for (std::size_t l = 0; l < n_layers; ++l)
+          correction[l] = ((h[l] - h_start[l]) / h0[l] - m_v * (grid[l] - grid_start[l])) / dt;
+        if (!previous.empty()) {
+          double change = 0.0;
+          for (std::size_t l = 0; l < n_layers; ++l)
+            change = std::max(change, std::abs(grid[l] - previous[l]));
+          if (change <= q.coupling_tolerance * result.initial_pore_pressure) {
+            coupled = true;
+            break;
+          }
+        }
+        previous = grid;
+      }
+      state.coupled = state.coupled && coupled;
+      outflow += flow.boundary_fluxes().top * dt;
+    }
+    state.layer_grid = grid_ratios();
+    record(state, times[k]);
+  }
+  // Water balance of the coupled column: out through the top = void volume lost by the DEM +
+  // water decompressed in the grid (phi C_w V dp).
+  const std::vector<double> grid_end = column.layer_means(flow.pressure());
+  const std::vector<double> h_end = layer_heights();
+  double voids_lost = 0.0, decompression = 0.0;
+  for (std::size_t l = 0; l < n_layers; ++l) {
+    voids_lost += area * (h0[l] - h_end[l]);
+    decompression += f.porosity * f.compressibility * area * result.height / q.n_layers *
+                     (grid0[l] - grid_end[l]);
+  }
+  result.volume_balance_error = std::abs(outflow - voids_lost - decompression) / outflow;
   return result;
 }
 

@@ -8,6 +8,17 @@
 // pressures it carries (Eq. 5.2) and the settlement of the top wall, compared with Eq. 4.63 and
 // Eq. 4.65-4.67.
 //
+// With `dissipation targets = darcy grid` the targets come from the SPF Darcy grid instead
+// (Eq. 3.10): a column of blocks over the sample (radial faces and base closed, top drained)
+// starts from the DEM's layer pore pressures after the undrained load; each grid step gives
+// the layer targets beta = p_grid / p_layer(0), the DEM meets them (Eq. 4.46-4.49), and the
+// measured volume change of each layer is the grid's d(phi)/dt source (the coupled scheme).
+// The coupling is solved with a fixed-stress split: the grid carries a stabilising storage
+// m_v (the drained increment's) and the source (d(phi)_DEM - m_v dp_grid) / dt; each step is
+// repeated until the grid's layer pressures stop changing, and then the m_v terms cancel and
+// the grid sees only the DEM's own volume change (without the split the lagged source of a
+// grid whose own storage n C_w is 200 times smaller than m_v diverges).
+//
 // In a simple cubic lattice under one-dimensional compression only the vertical contacts carry
 // force, so the pore pressure is read as the vertical water stress u_(m)zz (Eq. 5.2 along z); the
 // mean of Eq. 5.1 would be a third of it. The water stiffness is calibrated on that component.
@@ -42,7 +53,15 @@ struct OedometerParameters {
   /// packing); "iterated": beta of each layer corrected until the layer's DEM pressure meets its
   /// target within the tolerance of Eq. 4.49 (the contacts between two layers mix their betas).
   std::string dissipation = "iterated";
-  double target_tolerance = 0.005;  ///< Eq. 4.49
+  /// "terzaghi": layer targets from the series Eq. 4.63; "darcy grid": from the SPF Darcy grid
+  /// coupled to the DEM's layer volume change.
+  std::string targets = "terzaghi";
+  int grid_blocks_per_layer = 4;       ///< grid blocks in the height of one drainage layer
+  int grid_steps_per_interval = 4;     ///< implicit Euler steps between two time factors
+  int coupling_iterations = 10;        ///< fixed-stress passes per grid step, at most
+  double coupling_tolerance = 1.0e-3;  ///< change of the grid's layer pressures / u_i
+  double viscosity = 1.0e-3;           ///< Pa s; the grid's k / mu is the conductivity / gamma_w
+  double target_tolerance = 0.005;     ///< Eq. 4.49
   int max_target_iterations = 40;
   double stress_tolerance = 1.0e-3;
   double unbalanced_force_tolerance = 1.0e-4;
@@ -54,11 +73,16 @@ struct OedometerState {
   double time = 0.0;                         ///< s, from T_v = c_v t / d^2
   std::vector<double> layer_pressure_ratio;  ///< DEM u_layer / u_layer(0), bottom layer first
   std::vector<double> layer_target;          ///< Eq. 4.63 layer mean, bottom layer first
-  double settlement = 0.0;                   ///< m, top wall since dissipation began
-  double settlement_exact = 0.0;             ///< m, Eq. 4.65-4.67
+  /// Darcy grid: the grid's layer mean pressure / u_layer(0), the DEM's target (else empty).
+  std::vector<double> layer_grid;
+  double settlement = 0.0;        ///< m, top wall since dissipation began
+  double settlement_exact = 0.0;  ///< m, Eq. 4.65-4.67
   long steps = 0;
-  int iterations = 0;  ///< DEM equilibria to meet the targets
-  bool converged = false;
+  int iterations = 0;  ///< DEM equilibria to meet the targets (Darcy grid: since the last time)
+  int coupling_passes = 0;  ///< Darcy grid: fixed-stress passes since the last time
+  /// Darcy grid: every step since the last time met the coupling tolerance.
+  bool coupled = true;
+  bool converged = false;  ///< every DEM equilibrium since the last time converged
 };
 
 struct OedometerResult {
@@ -79,6 +103,9 @@ struct OedometerResult {
   /// settlement.
   double pressure_error = 0.0;
   double settlement_error = 0.0;
+  /// Darcy grid: |water out through the top - (void volume change of the DEM + water
+  /// compression in the grid)| over the water out, at the last time (the coupled balance).
+  double volume_balance_error = 0.0;
   bool converged = true;
 };
 

@@ -6,3 +6,7 @@ gtest_discover_tests(test_sdp DISCOVERY_TIMEOUT 60)
 add_executable(test_sdp_coupling test_water_coupling.cc)
 target_link_libraries(test_sdp_coupling PRIVATE sandbridge_sdp GTest::gtest_main sandbridge_warnings)
 gtest_discover_tests(test_sdp_coupling DISCOVERY_TIMEOUT 60)
+# One-dimensional consolidation on the SPF Darcy grid and the oedometer coupled to it.
+add_executable(test_sdp_oedometer_darcy test_oedometer_darcy.cc)
+target_link_libraries(test_sdp_oedometer_darcy PRIVATE sandbridge_sdp sandbridge_spf GTest::gtest_main sandbridge_warnings)
+gtest_discover_tests(test_sdp_oedometer_darcy DISCOVERY_TIMEOUT 60)
