@@ -8,6 +8,8 @@
 // - a uniform porosity source in steady state against its closed form, second order;
 // - implicit Euler first order in time against a fine-step reference;
 // - the factorisation is reused while permeability, porosity and dt stay the same;
+// - radii closed and pressures on the platens: the linear vertical profile to round-off and the
+//   flow through the column;
 // - bad input is rejected with the parameter named.
 #include <gtest/gtest.h>
 
@@ -248,6 +250,34 @@ TEST(DarcyTransient, FirstOrderInTime) {
   }
 }
 
+TEST(DarcySteady, VerticalFlowBetweenThePlatens) {
+  // Radii closed, pressures on both platens: the profile is linear in z at every node and the
+  // flow through the column is k A (P_bottom - P_top) / (mu h), out at the top, in at the base.
+  GridParameters g;
+  g.n_z = 6;
+  FlowParameters f;
+  f.boundaries.well = f.boundaries.outer = FlowBoundary::no_flow;
+  f.boundaries.bottom = f.boundaries.top = FlowBoundary::given_pressure;
+  f.bottom_pressure = 2.0e6;
+  f.top_pressure = 5.0e5;
+  DarcyFlow flow(g, f);
+  flow.solve_steady();
+  const CylindricalGrid& grid = flow.grid();
+  for (std::size_t n = 0; n < grid.n_nodes(); ++n) {
+    const double s = (grid.node_position(n).z - g.bottom) / g.height;
+    EXPECT_NEAR(flow.pressure()[n], f.bottom_pressure + s * (f.top_pressure - f.bottom_pressure),
+                1e-9 * f.bottom_pressure);
+  }
+  const double area = M_PI * (g.outer_radius * g.outer_radius - g.inner_radius * g.inner_radius);
+  const double q =
+      f.permeability * area * (f.bottom_pressure - f.top_pressure) / (f.viscosity * g.height);
+  const BoundaryFluxes& b = flow.boundary_fluxes();
+  EXPECT_NEAR(b.top, q, 1e-9 * q);
+  EXPECT_NEAR(b.bottom, -q, 1e-9 * q);
+  EXPECT_EQ(b.well, 0.0);
+  EXPECT_EQ(b.outer, 0.0);
+}
+
 TEST(DarcyInput, RejectsImpossibleValues) {
   FlowParameters f;
   f.viscosity = 0.0;
@@ -272,6 +302,13 @@ TEST(DarcyInput, RejectsImpossibleValues) {
   EXPECT_THROW(flow.set_permeability(k), dem::InputError);
   EXPECT_THROW(flow.set_outer_pressure_schedule({{0.0, 1.0}, {0.0, 2.0}}), dem::InputError);
   EXPECT_THROW(flow.advance(0.0), dem::InputError);
+  EXPECT_THROW(flow.set_skeleton_compressibility(std::vector<double>(flow.grid().n_blocks(), -1.0)),
+               dem::InputError);
+  // All faces closed: no steady state.
+  f = FlowParameters{};
+  f.boundaries.well = f.boundaries.outer = FlowBoundary::no_flow;
+  DarcyFlow closed(GridParameters{}, f);
+  EXPECT_THROW(closed.solve_steady(), dem::InputError);
 }
 
 TEST(DarcyInput, ParametersRoundTrip) {
