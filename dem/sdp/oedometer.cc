@@ -355,6 +355,11 @@ OedometerResult run_oedometer(const OedometerParameters& q,
         const double target = targets[l];
         if (std::abs(ratio[l] - target) <= q.target_tolerance * target)
           continue;
+        // Eq. 4.46 spans beta in [0, 1]: a layer whose beta sits at the bound the correction
+        // points beyond has no further move (its neighbours may still have).
+        if ((ratio[l] < target && layer_beta[l] >= 1.0) ||
+            (ratio[l] > target && layer_beta[l] <= 0.0))
+          continue;
         met = false;
         if (ratio[l] > 0.0)
           layer_beta[l] = std::clamp(layer_beta[l] * target / ratio[l], 0.0, 1.0);
