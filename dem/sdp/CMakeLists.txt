@@ -7,6 +7,7 @@ add_library(sandbridge_sdp
   terzaghi.cc
   undrained_compression.cc
   oedometer.cc
+  triaxial_undrained.cc
 )
 target_include_directories(sandbridge_sdp PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_sdp PUBLIC sandbridge_dem PRIVATE sandbridge_warnings)
