@@ -6,3 +6,7 @@ gtest_discover_tests(test_sdp DISCOVERY_TIMEOUT 60)
 add_executable(test_sdp_coupling test_water_coupling.cc)
 target_link_libraries(test_sdp_coupling PRIVATE sandbridge_sdp GTest::gtest_main sandbridge_warnings)
 gtest_discover_tests(test_sdp_coupling DISCOVERY_TIMEOUT 60)
+# Consolidated drained and undrained triaxial tests on Syncrude sand (thesis chapter 5).
+add_executable(test_sdp_triaxial test_triaxial.cc)
+target_link_libraries(test_sdp_triaxial PRIVATE sandbridge_sdp GTest::gtest_main sandbridge_warnings)
+gtest_discover_tests(test_sdp_triaxial DISCOVERY_TIMEOUT 60)
