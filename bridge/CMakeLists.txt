@@ -18,6 +18,7 @@ add_library(sandbridge_bridge
   scenes/dem_material.cc
   scenes/spf_scenes.cc
   scenes/sdp_scenes.cc
+  scenes/sdp_triaxial_scenes.cc
   verify/registry.cc
   verify/analytic_cases.cc
   verify/dem_cases.cc

@@ -38,5 +38,6 @@ std::vector<Scene> fem_scenes();
 std::vector<Scene> spf_scenes();
 std::vector<Scene> calibration_scenes();
 std::vector<Scene> sdp_scenes();
+std::vector<Scene> sdp_triaxial_scenes();
 
 }  // namespace sandbridge::bridge
