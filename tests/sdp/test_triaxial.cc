@@ -65,11 +65,12 @@ TEST(TriaxialUndrained, WaterElementsCarryThePoreVolumePressure) {
   ASSERT_GT(r.calibration_pressure, 0.0);
   EXPECT_NEAR(r.records[1].pore_pressure, r.calibration_pressure, 0.10 * r.calibration_pressure);
   // While the sample contracts (the first 2 %), the water elements (Eq. 5.5) carry the pressure
-  // of the pore-volume change (Eq. 4.58) within 5 %.
+  // of the pore-volume change (Eq. 4.58) within 5 % once the update of Eq. 4.53-4.57 has acted,
+  // from the second increment on (the first runs with the trial's stiffness, checked above).
   double u_max = 0.0, largest_step = 0.0, largest_gap = 0.0;
   for (std::size_t k = 1; k < r.records.size(); ++k) {
     const TriaxialRecord& rec = r.records[k];
-    if (rec.axial_strain <= 0.02 + 1e-9) {
+    if (k >= 2 && rec.axial_strain <= 0.02 + 1e-9) {
       EXPECT_NEAR(rec.pore_pressure, rec.void_pressure, 0.05 * std::abs(rec.void_pressure))
           << "at axial strain " << rec.axial_strain;
     }
