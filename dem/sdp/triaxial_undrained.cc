@@ -127,7 +127,7 @@ void TriaxialTestParameters::parse_parameters(const ParameterValues& given) {
                      "at least radius min " + format_number(radius_min) + " m");
   if (!(2.0 * radius_max < sample_radius && 2.0 * radius_max < sample_height))
     throw InputError(v.full_path("radius max"), format_number(radius_max),
-                     "below half the sample radius and height (" +
+                     "below half the smaller of the sample radius and height (" +
                          format_number(0.5 * std::min(sample_radius, sample_height)) + " m)");
   if (!(max_axial_strain >= strain_increment))
     throw InputError(v.full_path("max axial strain"), format_number(max_axial_strain),
