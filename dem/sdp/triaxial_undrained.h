@@ -3,8 +3,9 @@
 // (Tables 5.1-5.3), drained and undrained with water elements.
 //
 // Preparation: radius expansion of a uniform size distribution in a cylinder between two
-// platens, then servo consolidation of the lateral wall and the platens to (sigma_h, sigma_v).
-// The wall stiffness is a fraction (0.1, Table 5.2) of the average grain stiffness.
+// platens, servo consolidation of the lateral wall and the platens to sigma_h with the packing
+// friction, then (anisotropic states) of the platens to sigma_v with the test friction. The wall
+// stiffness is a fraction (0.1, Table 5.2) of the average grain stiffness.
 //
 // Loading: the top platen moves down in increments of axial strain (0.05 %, thesis 5.3.2.1),
 // each over a fixed number of DEM steps (2000), the base platen stays; the lateral wall keeps
