@@ -3,45 +3,24 @@
 #include <cmath>
 
 #include "dem/core/simulation.h"
+#include "dem/measure/measurement.h"
 
 namespace sandbridge::dem {
 
 PointFields particle_fields(const Simulation& sim) {
   const ParticleSystem& p = sim.particles();
-  const Domain& domain = sim.domain();
   const std::size_t n = p.size();
   std::vector<double> force_sum(n, 0.0), moment_sum(9 * n, 0.0), bonded(n, 0.0);
   // arm = contact point - particle centre; f = force on the particle.
-  const auto add = [&](std::size_t a, const Vec3& arm, const Vec3& f) {
+  for_each_contact_force(sim, [&](std::size_t a, const Vec3& arm, const Vec3& f, bool bond) {
     force_sum[a] += norm(f);
     const double r[3] = {arm.x, arm.y, arm.z}, fv[3] = {f.x, f.y, f.z};
     for (int i = 0; i < 3; ++i)
       for (int j = 0; j < 3; ++j)
         moment_sum[9 * a + static_cast<std::size_t>(3 * i + j)] += r[i] * fv[j];
-  };
-  sim.for_each_contact(
-      [&](std::size_t i, std::size_t j, const Vec3& point, const Vec3& force_on_i) {
-        add(i, domain.minimum_image(point - p.position(i)), force_on_i);
-        add(j, domain.minimum_image(point - p.position(j)), -force_on_i);
-      });
-  sim.for_each_wall_contact([&](std::size_t i, const Vec3& point, const Vec3& force_on_i) {
-    add(i, point - p.position(i), force_on_i);
+    if (bond)
+      bonded[a] += 1.0;
   });
-  const BondSet& bonds = sim.bonds();
-  for (std::size_t b = 0; b < bonds.size(); ++b) {
-    if (bonds.broken[b])
-      continue;
-    const std::uint32_t i = bonds.i[b], j = bonds.j[b];
-    const Vec3 d = domain.minimum_image(p.position(j) - p.position(i));
-    const double dist = norm(d);
-    const Vec3 nrm = (1.0 / dist) * d;
-    const double overlap = p.radius[i] + p.radius[j] - dist;
-    const Vec3 f = bonds.state[b].fs - bonds.state[b].fn * nrm;  // on i
-    add(i, (p.radius[i] - 0.5 * overlap) * nrm, f);
-    add(j, -(p.radius[j] - 0.5 * overlap) * nrm, -1.0 * f);
-    bonded[i] += 1.0;
-    bonded[j] += 1.0;
-  }
   PointFields fields;
   std::vector<double>& stress = fields.tensors["stress"];
   std::vector<double>& mean = fields.scalars["mean stress"];

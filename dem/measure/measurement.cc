@@ -42,30 +42,19 @@ Measurement measure(const Simulation& sim, const MeasurementSphere& region) {
   return m;
 }
 
-void measure_inside(const Simulation& sim, const std::vector<char>& inside, double v_inside,
-                    Measurement& m) {
+void for_each_contact_force(
+    const Simulation& sim,
+    const std::function<void(std::size_t, const Vec3&, const Vec3&, bool)>& f) {
   const ParticleSystem& p = sim.particles();
   const Domain& domain = sim.domain();
-  std::array<double, 9> sum{};
-  std::size_t contacts = 0;
-  auto add = [&](std::size_t a, const Vec3& arm, const Vec3& f) {
-    if (!inside[a])
-      return;
-    ++contacts;
-    const double r[3] = {arm.x, arm.y, arm.z}, fv[3] = {f.x, f.y, f.z};
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j)
-        sum[static_cast<std::size_t>(3 * i + j)] += r[i] * fv[j];
-  };
   sim.for_each_contact(
       [&](std::size_t i, std::size_t j, const Vec3& point, const Vec3& force_on_i) {
-        add(i, domain.minimum_image(point - p.position(i)), force_on_i);
-        add(j, domain.minimum_image(point - p.position(j)), -force_on_i);
+        f(i, domain.minimum_image(point - p.position(i)), force_on_i, false);
+        f(j, domain.minimum_image(point - p.position(j)), -force_on_i, false);
       });
   sim.for_each_wall_contact([&](std::size_t i, const Vec3& point, const Vec3& force_on_i) {
-    add(i, point - p.position(i), force_on_i);
+    f(i, point - p.position(i), force_on_i, false);
   });
-  // Parallel bonds carry force too (Eq. 4.24 counts them; their moments are left out).
   const BondSet& bonds = sim.bonds();
   for (std::size_t b = 0; b < bonds.size(); ++b) {
     if (bonds.broken[b])
@@ -75,15 +64,30 @@ void measure_inside(const Simulation& sim, const std::vector<char>& inside, doub
     const double dist = norm(d);
     const Vec3 n = (1.0 / dist) * d;
     const double overlap = p.radius[i] + p.radius[j] - dist;
-    const Vec3 f = bonds.state[b].fs - bonds.state[b].fn * n;
-    const double ai = p.radius[i] - 0.5 * overlap, aj = p.radius[j] - 0.5 * overlap;
-    if (inside[i])
-      --contacts;  // a bond is not a contact for the coordination number
-    if (inside[j])
-      --contacts;
-    add(i, ai * n, f);
-    add(j, -aj * n, -f);
+    const Vec3 force_on_i = bonds.state[b].fs - bonds.state[b].fn * n;
+    f(i, (p.radius[i] - 0.5 * overlap) * n, force_on_i, true);
+    f(j, -(p.radius[j] - 0.5 * overlap) * n, -force_on_i, true);
   }
+}
+
+void measure_inside(const Simulation& sim, const std::vector<char>& inside, double v_inside,
+                    Measurement& m) {
+  const ParticleSystem& p = sim.particles();
+  const Domain& domain = sim.domain();
+  std::array<double, 9> sum{};
+  std::size_t contacts = 0;
+  // Parallel bonds carry force too (Eq. 4.24 counts them; their moments are left out), but a
+  // bond is not a contact for the coordination number.
+  for_each_contact_force(sim, [&](std::size_t a, const Vec3& arm, const Vec3& f, bool bond) {
+    if (!inside[a])
+      return;
+    if (!bond)
+      ++contacts;
+    const double r[3] = {arm.x, arm.y, arm.z}, fv[3] = {f.x, f.y, f.z};
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        sum[static_cast<std::size_t>(3 * i + j)] += r[i] * fv[j];
+  });
   if (m.n_particles > 0) {
     m.coordination = static_cast<double>(contacts) / static_cast<double>(m.n_particles);
     const double scale = -(1.0 - m.porosity) / v_inside;

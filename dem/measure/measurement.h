@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "dem/core/vec3.h"
@@ -48,6 +49,14 @@ GradientFit fit_gradient(const std::vector<Vec3>& points, const std::vector<Vec3
 
 /// Measures a region of the current state (periodic images through the domain).
 Measurement measure(const Simulation& sim, const MeasurementSphere& region);
+
+/// Visits every force a particle receives from a contact in overlap, a wall contact or an
+/// intact parallel bond (its force, not its moment), with the branch vector from the particle's
+/// centre to the contact point (minimum image): f(particle, arm, force_on_particle, is_bond).
+/// The terms of the average stress of Eq. 4.24.
+void for_each_contact_force(
+    const Simulation& sim,
+    const std::function<void(std::size_t, const Vec3&, const Vec3&, bool)>& f);
 
 /// The part common to every region shape: given which particles are inside (their centre), the
 /// region's porosity and its particles' solid volume, fills the coordination number, the

@@ -318,15 +318,14 @@ void update_vessel_wall_areas(Simulation& sim, const VesselWalls& w) {
     walls[w.inner].height = h;
 }
 
-CylinderConsolidationResult consolidate_cylinder(Simulation& sim, const VesselWalls& w,
-                                                 double radial_stress, double axial_stress,
-                                                 double stress_tolerance, double force_tolerance,
-                                                 long max_steps) {
+namespace {
+
+/// Cycles with the walls in `servo` driven to their target stresses (Pa) until each is within
+/// stress_tolerance of it and the unbalanced force ratio is below force_tolerance, or max_steps.
+CylinderConsolidationResult servo_cylinder_walls(
+    Simulation& sim, const VesselWalls& w, const std::vector<std::pair<std::size_t, double>>& servo,
+    double stress_tolerance, double force_tolerance, long max_steps) {
   auto& walls = sim.walls();
-  std::vector<std::pair<std::size_t, double>> servo = {
-      {w.bottom, axial_stress}, {w.top, axial_stress}, {w.outer, radial_stress}};
-  if (w.has_inner())
-    servo.emplace_back(w.inner, radial_stress);
   for (const auto& [k, target] : servo) {
     walls[k].servo = true;
     walls[k].target_stress = target;
@@ -354,6 +353,32 @@ CylinderConsolidationResult consolidate_cylinder(Simulation& sim, const VesselWa
   }
   update_vessel_wall_areas(sim, w);
   return r;
+}
+
+}  // namespace
+
+CylinderConsolidationResult consolidate_cylinder(Simulation& sim, const VesselWalls& w,
+                                                 double radial_stress, double axial_stress,
+                                                 double stress_tolerance, double force_tolerance,
+                                                 long max_steps) {
+  std::vector<std::pair<std::size_t, double>> servo = {
+      {w.bottom, axial_stress}, {w.top, axial_stress}, {w.outer, radial_stress}};
+  if (w.has_inner())
+    servo.emplace_back(w.inner, radial_stress);
+  return servo_cylinder_walls(sim, w, servo, stress_tolerance, force_tolerance, max_steps);
+}
+
+CylinderConsolidationResult compress_cylinder_axially(Simulation& sim, const VesselWalls& w,
+                                                      double axial_stress, double stress_tolerance,
+                                                      double force_tolerance, long max_steps) {
+  for (std::size_t k : {w.outer, w.inner}) {
+    if (k >= sim.walls().size())
+      continue;
+    sim.walls()[k].servo = false;
+    sim.walls()[k].radial_velocity = 0.0;
+  }
+  return servo_cylinder_walls(sim, w, {{w.bottom, axial_stress}, {w.top, axial_stress}},
+                              stress_tolerance, force_tolerance, max_steps);
 }
 
 }  // namespace sandbridge::dem

@@ -113,4 +113,10 @@ CylinderConsolidationResult consolidate_cylinder(Simulation& sim, const VesselWa
                                                  double stress_tolerance, double force_tolerance,
                                                  long max_steps);
 
+/// The same with the platens alone under servo control to `axial_stress`: the cylinder walls
+/// stay where they are (one-dimensional compression in a rigid cylinder).
+CylinderConsolidationResult compress_cylinder_axially(Simulation& sim, const VesselWalls& walls,
+                                                      double axial_stress, double stress_tolerance,
+                                                      double force_tolerance, long max_steps);
+
 }  // namespace sandbridge::dem

@@ -1,5 +1,6 @@
 #include "dem/sdp/sample_volume.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -21,7 +22,7 @@ double solid_volume(const Simulation& sim, const std::vector<std::size_t>& walls
       continue;
     spheres += 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);  // Eq. 4.70
     for (std::size_t k : walls) {
-      const double h = w[k].contact(p.position(i), p.radius[i]).overlap;
+      const double h = std::min(w[k].contact(p.position(i), p.radius[i]).overlap, p.radius[i]);
       if (h > 0.0)
         caps += M_PI * h * h / 3.0 * (3.0 * p.radius[i] - h);  // Eq. 4.73
     }

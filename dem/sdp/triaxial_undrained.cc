@@ -163,34 +163,6 @@ class SignedWaterElements final : public ContactNormalExtension {
   const WaterElements& water_;
 };
 
-/// Volumes of the cylindrical sample (Eq. 4.68-4.74 for the cylinder): the walls' cylinder, and
-/// the solid as the spheres less their lenses and the caps cut off by the walls (a cylinder cap
-/// taken as a plane cap of the same height: the overlaps are a small part of the radius).
-SampleVolumes cylinder_sample_volumes(const Simulation& sim, const VesselWalls& w) {
-  SampleVolumes v;
-  v.total = vessel_volume(sim, w);
-  const ParticleSystem& p = sim.particles();
-  double solid = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.is_removed(i))
-      continue;
-    solid += 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3);  // Eq. 4.70
-    for (std::size_t k : {w.bottom, w.top, w.outer}) {
-      const double h =
-          std::min(sim.walls()[k].contact(p.position(i), p.radius[i]).overlap, p.radius[i]);
-      if (h > 0.0)
-        solid -= M_PI * h * h / 3.0 * (3.0 * p.radius[i] - h);  // Eq. 4.73
-    }
-  }
-  sim.neighbors().for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t s, const Vec3&) {
-    const double d = norm(p.position(j) + sim.domain().shift_vector(s) - p.position(i));
-    if (d < p.radius[i] + p.radius[j])
-      solid -= sphere_intersection_volume(p.radius[i], p.radius[j], d);  // Eq. 4.71-4.72
-  });
-  v.solid = solid;
-  return v;
-}
-
 double sample_height(const Simulation& sim, const VesselWalls& w) {
   return sim.walls()[w.top].point.z - sim.walls()[w.bottom].point.z;
 }
@@ -233,7 +205,7 @@ struct Reference {
 Reference take_reference(const Simulation& sim, const VesselWalls& w, double fraction) {
   Reference r;
   r.height = sample_height(sim, w);
-  r.volumes = cylinder_sample_volumes(sim, w);
+  r.volumes = vessel_sample_volumes(sim, w);
   const auto [upper, lower] = sphere_porosities(sim, w, fraction);
   r.sphere_porosity = 0.5 * (upper + lower);
   return r;
@@ -247,7 +219,7 @@ TriaxialRecord measure_record(const Simulation& sim, const VesselWalls& w,
   const Wall& bottom = sim.walls()[w.bottom];
   const Wall& top = sim.walls()[w.top];
   const Wall& lateral = sim.walls()[w.outer];
-  const SampleVolumes now = cylinder_sample_volumes(sim, w);
+  const SampleVolumes now = vessel_sample_volumes(sim, w);
   rec.axial_strain = (ref.height - sample_height(sim, w)) / ref.height;
   rec.volumetric_strain = (ref.volumes.total - now.total) / ref.volumes.total;
   rec.axial_stress = 0.5 * (bottom.stress() + top.stress());

@@ -130,35 +130,6 @@ double axial_stress(const Simulation& sim, const VesselWalls& w) {
   return 0.5 * (sim.walls()[w.bottom].stress() + sim.walls()[w.top].stress());
 }
 
-/// The platens servo-controlled to `stress` (Pa) with the cylinder wall held where it is, until
-/// both platens are within the tolerance and the unbalanced force ratio below its tolerance.
-ConsolidationResult load_axially(Simulation& sim, const VesselWalls& w, double stress,
-                                 double stress_tolerance, double force_tolerance, long max_steps) {
-  std::vector<Wall>& walls = sim.walls();
-  walls[w.outer].servo = false;
-  walls[w.outer].radial_velocity = 0.0;
-  for (std::size_t k : {w.bottom, w.top}) {
-    walls[k].servo = true;
-    walls[k].target_stress = stress;
-  }
-  ConsolidationResult r;
-  const long check_every = 100;
-  for (long s = 0; s < max_steps; s += check_every) {
-    update_vessel_wall_areas(sim, w);
-    sim.step(check_every);
-    r.steps = s + check_every;
-    bool ok = true;
-    for (std::size_t k : {w.bottom, w.top})
-      ok = ok && std::abs(walls[k].stress() - stress) <= stress_tolerance * std::abs(stress);
-    if (ok && sim.unbalanced_force_ratio() < force_tolerance) {
-      r.converged = true;
-      break;
-    }
-  }
-  update_vessel_wall_areas(sim, w);
-  return r;
-}
-
 }  // namespace
 
 UndrainedCompressionResult run_undrained_compression(
@@ -216,13 +187,14 @@ UndrainedCompressionResult run_undrained_compression(
     if (!cylinder) {
       r = consolidate_box(sim, first, {stress, stress, stress}, stress_tolerance, force_tolerance,
                           q.max_steps);
-    } else if (!seated_yet) {
-      const CylinderConsolidationResult c = consolidate_cylinder(
-          sim, walls, stress, stress, stress_tolerance, force_tolerance, q.max_steps);
+    } else {
+      const CylinderConsolidationResult c =
+          seated_yet ? compress_cylinder_axially(sim, walls, stress, stress_tolerance,
+                                                 force_tolerance, q.max_steps)
+                     : consolidate_cylinder(sim, walls, stress, stress, stress_tolerance,
+                                            force_tolerance, q.max_steps);
       r.converged = c.converged;
       r.steps = c.steps;
-    } else {
-      r = load_axially(sim, walls, stress, stress_tolerance, force_tolerance, q.max_steps);
     }
     result.converged = result.converged && r.converged;
     return r;
