@@ -83,6 +83,14 @@ std::size_t BondSet::n_intact() const {
   return static_cast<std::size_t>(std::count(broken.begin(), broken.end(), 0));
 }
 
+void BondSet::reserve(std::size_t n) {
+  i.reserve(n);
+  j.reserve(n);
+  properties.reserve(n);
+  state.reserve(n);
+  broken.reserve(n);
+}
+
 void BondSet::add(std::uint32_t a, std::uint32_t b, const BondProperties& p) {
   i.push_back(a);
   j.push_back(b);

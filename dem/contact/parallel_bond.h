@@ -106,6 +106,18 @@ inline BondFailure parallel_bond_failure(const BondProperties& b, const BondStat
   return parallel_bond_failure(b, s);
 }
 
+/// Elastic energy stored in a bond (J): F_n^2 / (2 kn A) + |F_s|^2 / (2 ks A) + M_n^2 / (2 ks J)
+/// + |M_s|^2 / (2 kn I).
+inline double parallel_bond_strain_energy(const BondProperties& b, const BondState& s) {
+  const double a = b.area();
+  double e = 0.5 * s.fn * s.fn / (b.normal_stiffness * a) +
+             0.5 * norm2(s.ms) / (b.normal_stiffness * b.inertia());
+  if (b.shear_stiffness > 0.0)
+    e += 0.5 * norm2(s.fs) / (b.shear_stiffness * a) +
+         0.5 * s.mn * s.mn / (b.shear_stiffness * b.polar_inertia());
+  return e;
+}
+
 /// Parameters of the bonds created in a sample.
 class BondParameters {
  public:
@@ -144,6 +156,8 @@ struct BondSet {
   std::size_t size() const { return i.size(); }
   std::size_t n_intact() const;
   void add(std::uint32_t a, std::uint32_t b, const BondProperties& p);
+  /// Room for n bonds in all arrays.
+  void reserve(std::size_t n);
 };
 
 }  // namespace sandbridge::dem

@@ -349,6 +349,17 @@ void Simulation::compute_forces() {
   }
   for (auto& s : sums_)
     s = ThreadSums{};
+  if (bonds_.broken.empty()) {
+    bond_map_valid_ = false;
+    listed_bonds_ = 0;
+    unlisted_bonds_.clear();
+  } else if (!bond_map_valid_ || bond_map_builds_ != neighbors_.n_builds() ||
+             bond_map_size_ != bonds_.size()) {
+    map_bonds_to_pairs();
+  }
+  bond_failures_.resize(static_cast<std::size_t>(n_threads_));
+  for (auto& f : bond_failures_)
+    f.clear();
   if (energy_on_) {
     compute_pair_forces<true>();
     compute_bond_forces<true>();
@@ -358,26 +369,62 @@ void Simulation::compute_forces() {
     compute_bond_forces<false>();
     compute_wall_forces<false>();
   }
+  record_bond_breaks();
+}
+
+void Simulation::map_bonds_to_pairs() {
+  const std::vector<NeighborBlock>& blocks = neighbors_.blocks();
+  bond_of_entry_.resize(blocks.size());
+  for (std::size_t b = 0; b < blocks.size(); ++b)
+    bond_of_entry_[b].assign(blocks[b].partner.size(), kNoBond);
+  unlisted_bonds_.clear();
+  listed_bonds_ = 0;
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    if (bonds_.broken[b])
+      continue;
+    const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
+    std::size_t block = 0;
+    std::uint32_t entry = 0;
+    // The list holds (i, j) in i's segment for i < j, the orientation of the bond state.
+    if (i < j && neighbors_.locate(i, j, block, entry)) {
+      bond_of_entry_[block][entry] = static_cast<std::uint32_t>(b);
+      ++listed_bonds_;
+    } else {
+      unlisted_bonds_.push_back(static_cast<std::uint32_t>(b));
+    }
+  }
+  bond_map_valid_ = true;
+  bond_map_builds_ = neighbors_.n_builds();
+  bond_map_size_ = bonds_.size();
 }
 
 template <bool kEnergy>
 void Simulation::compute_pair_forces() {
-  // Rolling resistance is a template parameter too, so that the default loop carries none of it.
+  // Rolling resistance and bonds are template parameters too, so that the default loop carries
+  // none of them.
   const bool linear = contact_.law == ContactLaw::linear;
   if (contact_.rolling_resistance) {
     if (linear)
-      pair_force_loop<ContactLaw::linear, kEnergy, true>();
+      dispatch_pair_force_loop<ContactLaw::linear, kEnergy, true>();
     else
-      pair_force_loop<ContactLaw::hertz_mindlin, kEnergy, true>();
+      dispatch_pair_force_loop<ContactLaw::hertz_mindlin, kEnergy, true>();
   } else {
     if (linear)
-      pair_force_loop<ContactLaw::linear, kEnergy, false>();
+      dispatch_pair_force_loop<ContactLaw::linear, kEnergy, false>();
     else
-      pair_force_loop<ContactLaw::hertz_mindlin, kEnergy, false>();
+      dispatch_pair_force_loop<ContactLaw::hertz_mindlin, kEnergy, false>();
   }
 }
 
 template <ContactLaw L, bool kEnergy, bool kRolling>
+void Simulation::dispatch_pair_force_loop() {
+  if (listed_bonds_ > 0 && bond_map_valid_)
+    pair_force_loop<L, kEnergy, kRolling, true>();
+  else
+    pair_force_loop<L, kEnergy, kRolling, false>();
+}
+
+template <ContactLaw L, bool kEnergy, bool kRolling, bool kBonded>
 void Simulation::pair_force_loop() {
   ParticleSystem& p = particles_;
   const std::size_t n = p.size();
@@ -415,6 +462,9 @@ void Simulation::pair_force_loop() {
   const ContactNormalExtension* extension = contact_extension_;
   const double mu_r = contact_.rolling_friction;
   const double eta_r = contact_.rolling_damping;
+  std::uint8_t* bond_broken = bonds_.broken.data();
+  BondState* bond_state = bonds_.state.data();
+  const BondProperties* bond_properties = bonds_.properties.data();
 
 #pragma omp parallel
   {
@@ -427,6 +477,7 @@ void Simulation::pair_force_loop() {
       sink = {b, b + n, b + 2 * n, b + 3 * n, b + 4 * n, b + 5 * n};
     }
     ThreadSums local;
+    auto& failures = bond_failures_[static_cast<std::size_t>(t)];
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < n_blocks; ++b) {
       NeighborBlock& blk = blocks[b];
@@ -437,6 +488,7 @@ void Simulation::pair_force_loop() {
       // Rolling histories exist once the list was built with rolling resistance on (setup()).
       const bool roll_block = kRolling && !blk.rolling.empty();
       Vec3* rolling = blk.rolling.data();
+      const std::uint32_t* bond_of = kBonded ? bond_of_entry_[b].data() : nullptr;
       for (std::size_t li = 0; li < blk.end - blk.begin; ++li) {
         const std::size_t i = blk.begin + li;
         const double xi = x[i], yi = y[i], zi = z[i], ri = rad[i], ki = kp[i], mi = mass[i];
@@ -448,12 +500,16 @@ void Simulation::pair_force_loop() {
           const Vec3 d{x[j] + sv.x - xi, y[j] + sv.y - yi, z[j] + sv.z - zi};
           const double rsum = ri + rad[j];
           const double d2 = norm2(d);
-          if (d2 >= rsum * rsum) {
+          const std::uint32_t bond = kBonded ? bond_of[k] : kNoBond;
+          const bool touching = d2 < rsum * rsum;
+          if (!touching) {
             if (shear[k].x != 0.0 || shear[k].y != 0.0 || shear[k].z != 0.0)
               shear[k] = Vec3{};
             if (roll_block)
               rolling[k] = Vec3{};
-            continue;
+            // A bond holds its grains also apart from each other.
+            if (!kBonded || bond == kNoBond)
+              continue;
           }
           const double dist = std::sqrt(d2);
           const Vec3 nrm = (1.0 / dist) * d;
@@ -462,6 +518,28 @@ void Simulation::pair_force_loop() {
           const Vec3 vj{vx[j], vy[j], vz[j]}, wj{wx[j], wy[j], wz[j]};
           // Velocity of i's contact point relative to j's.
           const Vec3 v_rel = vi - vj + cross(ai * wi + aj * wj, nrm);
+          if constexpr (kBonded) {
+            if (bond != kNoBond && !bond_broken[bond]) {
+              BondState& st = bond_state[bond];
+              const BondProperties& pr = bond_properties[bond];
+              const BondFailure mode = parallel_bond_update(pr, nrm, v_rel, wi - wj, dt, st);
+              if (mode != BondFailure::none) {
+                bond_broken[bond] = 1;
+                failures.emplace_back(bond, mode);
+              } else {
+                const Vec3 f = st.fs - st.fn * nrm;  // on i
+                const Vec3 nxf = cross(nrm, f);
+                const Vec3 m = st.ms + st.mn * nrm;  // moment on i
+                fi += f;
+                ti += ai * nxf + m;
+                sink.add(j, -f, aj * nxf - m);
+                if constexpr (kEnergy)
+                  local.strain += parallel_bond_strain_energy(pr, st);
+              }
+            }
+            if (!touching)
+              continue;
+          }
           ContactEnergy e;
           Vec3 f;
           const double fn_extra = extension ? extension->pair_force(i, j, sv, overlap) : 0.0;
@@ -526,14 +604,13 @@ void Simulation::pair_force_loop() {
 
 template <bool kEnergy>
 void Simulation::compute_bond_forces() {
-  const std::size_t nb = bonds_.size();
+  // Bonds whose pair is in the neighbour list were updated in the pair loop.
+  const std::size_t nb = unlisted_bonds_.size();
   if (nb == 0)
     return;
   ParticleSystem& p = particles_;
   const std::size_t n = p.size();
   const double dt = dt_;
-  std::vector<std::vector<std::pair<std::size_t, BondFailure>>> failed(
-      static_cast<std::size_t>(n_threads_));
 #pragma omp parallel
   {
     const int t = omp_get_thread_num();
@@ -544,9 +621,11 @@ void Simulation::compute_bond_forces() {
       double* b = buffers_[static_cast<std::size_t>(t - 1)].data();
       sink = {b, b + n, b + 2 * n, b + 3 * n, b + 4 * n, b + 5 * n};
     }
+    auto& failures = bond_failures_[static_cast<std::size_t>(t)];
     double strain = 0.0;
 #pragma omp for schedule(static)
-    for (std::size_t b = 0; b < nb; ++b) {
+    for (std::size_t u = 0; u < nb; ++u) {
+      const std::size_t b = unlisted_bonds_[u];
       if (bonds_.broken[b])
         continue;
       const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
@@ -562,7 +641,7 @@ void Simulation::compute_bond_forces() {
       const BondFailure mode = parallel_bond_update(pr, nrm, v_rel, wi - wj, dt, s);
       if (mode != BondFailure::none) {
         bonds_.broken[b] = 1;
-        failed[static_cast<std::size_t>(t)].emplace_back(b, mode);
+        failures.emplace_back(b, mode);
         continue;
       }
       const Vec3 f = s.fs - s.fn * nrm;  // on i
@@ -570,23 +649,22 @@ void Simulation::compute_bond_forces() {
       const Vec3 m = s.ms + s.mn * nrm;  // moment on i
       sink.add(i, f, ai * nxf + m);
       sink.add(j, -f, aj * nxf - m);
-      if constexpr (kEnergy) {
-        const double a = pr.area();
-        strain += 0.5 * s.fn * s.fn / (pr.normal_stiffness * a) +
-                  (pr.shear_stiffness > 0.0
-                       ? 0.5 * norm2(s.fs) / (pr.shear_stiffness * a) +
-                             0.5 * s.mn * s.mn / (pr.shear_stiffness * pr.polar_inertia())
-                       : 0.0) +
-                  0.5 * norm2(s.ms) / (pr.normal_stiffness * pr.inertia());
-      }
+      if constexpr (kEnergy)
+        strain += parallel_bond_strain_energy(pr, s);
     }
     sums_[static_cast<std::size_t>(t)].strain += strain;
   }
+}
+
+void Simulation::record_bond_breaks() {
   // Breaks in bond order, whatever the thread count.
   std::vector<std::pair<std::size_t, BondFailure>> all;
-  for (auto& f : failed)
+  for (auto& f : bond_failures_)
     all.insert(all.end(), f.begin(), f.end());
+  if (all.empty())
+    return;
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  const ParticleSystem& p = particles_;
   for (const auto& [b, mode] : all) {
     const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
     const Vec3 d = domain_.minimum_image(p.position(j) - p.position(i));
@@ -923,13 +1001,25 @@ std::size_t Simulation::bond_contacts(const BondParameters& bp, std::uint64_t se
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const ParticleSystem& p = particles_;
+  const auto bondable = [&](std::uint32_t i, std::uint32_t j, std::uint8_t s) {
+    if (p.is_removed(i) || p.is_removed(j))
+      return false;
+    const Vec3 d = p.position(j) + domain_.shift_vector(s) - p.position(i);
+    return norm(d) - p.radius[i] - p.radius[j] <= bp.gap_tolerance;
+  };
+  // Room for the expected number of bonds and five standard deviations, so that the bond arrays
+  // are not grown by doubling (which can leave half of them unused).
+  std::size_t candidates = 0;
+  neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t s, const Vec3&) {
+    candidates += bondable(i, j, s) ? 1 : 0;
+  });
+  const double expected = static_cast<double>(candidates) * bp.degree_of_bonding;
+  bonds_.reserve(
+      bonds_.size() +
+      std::min(candidates, static_cast<std::size_t>(expected + 5.0 * std::sqrt(expected) + 16.0)));
   std::size_t created = 0;
   neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t s, const Vec3&) {
-    if (p.is_removed(i) || p.is_removed(j))
-      return;
-    const Vec3 d = p.position(j) + domain_.shift_vector(s) - p.position(i);
-    const double gap = norm(d) - p.radius[i] - p.radius[j];
-    if (gap > bp.gap_tolerance)
+    if (!bondable(i, j, s))
       return;
     if (bp.degree_of_bonding < 1.0 && u(rng) >= bp.degree_of_bonding)
       return;

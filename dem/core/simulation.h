@@ -175,9 +175,16 @@ class Simulation : public Checkpointable {
   template <bool kEnergy>
   void compute_pair_forces();
   template <ContactLaw L, bool kEnergy, bool kRolling>
+  void dispatch_pair_force_loop();
+  template <ContactLaw L, bool kEnergy, bool kRolling, bool kBonded>
   void pair_force_loop();
   template <bool kEnergy>
   void compute_bond_forces();
+  /// Finds the neighbour-list entry of every intact bond (bond_of_entry_), or lists the bond in
+  /// unlisted_bonds_ when its pair is not in the list; redone after each list build.
+  void map_bonds_to_pairs();
+  /// Records the bonds that broke this step (bond_failures_), in bond order.
+  void record_bond_breaks();
   template <bool kEnergy>
   void compute_wall_forces();
   template <bool kEnergy>
@@ -217,6 +224,16 @@ class Simulation : public Checkpointable {
     std::size_t contacts = 0;
   };
   std::vector<ThreadSums> sums_;
+  // Bonds are updated inside the pair loop, which has the pair's geometry at hand: per neighbour
+  // block, the bond of each list entry (kNoBond where none). The few bonds whose pair is not in
+  // the list (stretched beyond the cutoff) have a loop of their own.
+  static constexpr std::uint32_t kNoBond = 0xffffffffu;
+  std::vector<std::vector<std::uint32_t>> bond_of_entry_;
+  std::vector<std::uint32_t> unlisted_bonds_;
+  std::size_t listed_bonds_ = 0;
+  bool bond_map_valid_ = false;
+  std::size_t bond_map_builds_ = 0, bond_map_size_ = 0;
+  std::vector<std::vector<std::pair<std::size_t, BondFailure>>> bond_failures_;  // per thread
 };
 
 }  // namespace sandbridge::dem

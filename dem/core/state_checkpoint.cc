@@ -327,6 +327,7 @@ void Simulation::load_checkpoint(const SectionReader& in) {
   }
   particles_.load_checkpoint(*in.subsection("particles"));
   neighbors_.load_checkpoint(*in.subsection("neighbours"));
+  bond_map_valid_ = false;  // the bonds are found in the restored list at the next step
   bonds_ = read_bonds(*in.subsection("bonds"));
   {
     const auto walls = in.subsection("walls");

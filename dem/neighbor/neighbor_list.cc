@@ -36,19 +36,28 @@ void NeighborList::set_skin_fraction(double f) {
   skin_fraction_ = f;
 }
 
-const Vec3* NeighborList::find(std::uint32_t i, std::uint32_t j) const {
+bool NeighborList::locate(std::uint32_t i, std::uint32_t j, std::size_t& block,
+                          std::uint32_t& entry) const {
   if (i > j)
     std::swap(i, j);
   const std::size_t b = block_used_ > 0 ? i / block_used_ : 0;
   if (b >= blocks_.size() || i >= blocks_[b].end)
-    return nullptr;
+    return false;
   const NeighborBlock& blk = blocks_[b];
   const auto first = blk.partner.begin() + blk.start[i - blk.begin];
   const auto last = blk.partner.begin() + blk.start[i - blk.begin + 1];
   const auto it = std::lower_bound(first, last, j);
   if (it == last || *it != j)
-    return nullptr;
-  return &blk.shear[static_cast<std::size_t>(it - blk.partner.begin())];
+    return false;
+  block = b;
+  entry = static_cast<std::uint32_t>(it - blk.partner.begin());
+  return true;
+}
+
+const Vec3* NeighborList::find(std::uint32_t i, std::uint32_t j) const {
+  std::size_t b = 0;
+  std::uint32_t k = 0;
+  return locate(i, j, b, k) ? &blocks_[b].shear[k] : nullptr;
 }
 
 Vec3* NeighborList::find_rolling(std::uint32_t i, std::uint32_t j) {

@@ -68,6 +68,9 @@ class NeighborList {
   Vec3* find(std::uint32_t i, std::uint32_t j) {
     return const_cast<Vec3*>(static_cast<const NeighborList&>(*this).find(i, j));
   }
+  /// Where pair (i, j), i < j, sits in the list: its block and its index in the block's arrays.
+  /// Returns false when the pair is not in the list.
+  bool locate(std::uint32_t i, std::uint32_t j, std::size_t& block, std::uint32_t& entry) const;
   /// Whether pairs carry a rolling resistance history beside the tangential one.
   void set_rolling_history(bool on) { rolling_ = on; }
   bool rolling_history() const { return rolling_; }

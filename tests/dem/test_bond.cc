@@ -42,6 +42,31 @@ double rel(double a, double b) {
   return std::abs(a - b) / std::abs(b);
 }
 
+// The bond is updated in the contact loop while its pair is in the neighbour list and in a loop
+// of its own once the grains have moved apart by more than the list's cutoff: the force follows
+// the closed form on both sides of that hand-over.
+TEST(ParallelBond, TensionBeyondTheNeighbourCutoff) {
+  const double lambda = 0.5, rb = lambda * kR, area = M_PI * rb * rb;
+  Simulation sim;
+  two_bonded_spheres(sim, bond_parameters(1e300, 1e300, lambda));
+  const double skin = sim.neighbors().skin();
+  const int n_steps = 400;
+  const double v = 2.0 * skin / (2.0 * n_steps * kDt);  // the gap reaches twice the skin
+  sim.particles().set_velocity(0, {-v, 0, 0});
+  sim.particles().set_velocity(1, {v, 0, 0});
+  bool left_the_list = false;
+  for (int k = 1; k <= n_steps; ++k) {
+    sim.step(1);
+    const double opening = 2.0 * v * k * kDt;
+    EXPECT_LT(rel(-sim.bonds().state[0].fn, kKn * area * opening), 1e-6) << "step " << k;
+    EXPECT_LT(rel(sim.particles().fx[0], kKn * area * opening), 1e-6) << "step " << k;
+    EXPECT_LT(rel(sim.particles().fx[1], -kKn * area * opening), 1e-6) << "step " << k;
+    left_the_list = left_the_list || sim.neighbors().find(0, 1) == nullptr;
+  }
+  EXPECT_TRUE(left_the_list) << "the pair never left the neighbour list";
+  EXPECT_EQ(sim.bonds().broken[0], 0);
+}
+
 TEST(ParallelBond, PureTension) {
   const double lambda = 0.8, v = 0.01;  // each sphere moves apart at v
   const double rb = lambda * kR, area = M_PI * rb * rb;
