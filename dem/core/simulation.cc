@@ -27,6 +27,19 @@ struct ForceSink {
   }
 };
 
+/// Work a wall does on the particles at this step (J): its contact forces of the step (-force
+/// is the wall's force on the particles; a cylinder's radial motion works against its normal
+/// force) times the mean of the displacement it made in the last step and the one it makes in
+/// this step, the rule the integrator applies to the particles' own forces (their mid-step
+/// velocities). For a linear spring that rule gives the change of its energy exactly.
+double boundary_work(const Wall& w, const Vec3& velocity, double radial_velocity, double dt) {
+  double work = -dot(w.force, velocity) * dt;
+  if (w.shape != WallShape::plane)
+    work += (w.shape == WallShape::cylinder_inside ? -1.0 : 1.0) * w.normal_force *
+            radial_velocity * dt;
+  return work;
+}
+
 inline double sign(double v) {
   return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
 }
@@ -113,6 +126,11 @@ void Simulation::enable_energy(bool on) {
   energy_ = EnergyBudget{};
 }
 
+void Simulation::add_external_work(double work) {
+  if (energy_on_ && energy_started_)
+    energy_.external_work += work;
+}
+
 void Simulation::ensure_buffers() {
   const std::size_t n = particles_.size();
   buffers_.resize(static_cast<std::size_t>(n_threads_ - 1));
@@ -131,8 +149,10 @@ void Simulation::ensure_buffers() {
 }
 
 double Simulation::critical_time_step() const {
-  // Sum of the stiffnesses acting on each particle (contacts in overlap, walls, bonds; the
-  // larger of kn and ks per contact), or its own stiffness when it touches nothing:
+  // Sum of the stiffnesses acting on each particle (contacts in overlap or just touching, walls,
+  // bonds; the larger of kn and ks per contact), or its own stiffness when it touches nothing.
+  // Touching pairs count: a lattice of touching spheres loads them at its first step, and the
+  // time step is only revised when the neighbour list is rebuilt.
   // dt = min sqrt(m / k_sum) (thesis Eq. 3.21, as PFC). The tangential mode of a sphere has
   // omega^2 <= 3.5 ks/m, stable for dt < 1.07 sqrt(m / ks), so it adds no tighter bound; bond
   // bending adds sqrt(I / (kn_bar I_bond)) and rolling resistance sqrt(I / k_r) with the
@@ -146,7 +166,7 @@ double Simulation::critical_time_step() const {
   if (linear && neighbors_.built_for(n)) {
     neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t s, const Vec3&) {
       const Vec3 d = p.position(j) + domain_.shift_vector(s) - p.position(i);
-      if (norm2(d) >= (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]))
+      if (norm2(d) > (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]))
         return;
       const double kn = series_stiffness(p.stiffness[i], p.stiffness[j]);
       // The extension stiffens the normal spring only (water elements, Eq. 5.4).
@@ -181,7 +201,7 @@ double Simulation::critical_time_step() const {
       for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
         const Wall& w = walls_[wi];
         const WallContactGeometry geo = w.contact(p.position(i), p.radius[i]);
-        if (geo.overlap > 0.0) {
+        if (geo.overlap >= 0.0) {
           const double kw = series_stiffness(p.stiffness[i], w.stiffness);
           const double k_extra =
               contact_extension_ ? contact_extension_->wall_stiffness(wi, i) : 0.0;
@@ -553,7 +573,8 @@ void Simulation::pair_force_loop() {
             f = spring_dashpot_force<kEnergy>(c, fn_elastic, nrm, v_rel, dt, shear[k], &e,
                                               fn_extra);
             if constexpr (kEnergy)
-              e.strain += 0.5 * c.kn * overlap * overlap;
+              e.strain += 0.5 * c.kn * overlap * overlap +
+                          (extension ? extension->pair_energy(i, j, sv, overlap) : 0.0);
           } else {
             const double m_eff = effective_mass(mi, mass[j]);
             const double r_star = ri * rad[j] / rsum;
@@ -564,7 +585,8 @@ void Simulation::pair_force_loop() {
             f = spring_dashpot_force<kEnergy>(c, fn_elastic, nrm, v_rel, dt, shear[k], &e,
                                               fn_extra);
             if constexpr (kEnergy)
-              e.strain += hertz_strain_energy(e_star, r_star, overlap);
+              e.strain += hertz_strain_energy(e_star, r_star, overlap) +
+                          (extension ? extension->pair_energy(i, j, sv, overlap) : 0.0);
           }
           const Vec3 nxf = cross(nrm, f);
           fi += f;
@@ -699,7 +721,7 @@ void Simulation::compute_wall_forces() {
     const int nt = n_threads_;
     std::vector<Vec3> force(static_cast<std::size_t>(nt));
     std::vector<double> fn_sum(static_cast<std::size_t>(nt), 0.0),
-        k_sum(static_cast<std::size_t>(nt), 0.0), work(static_cast<std::size_t>(nt), 0.0);
+        k_sum(static_cast<std::size_t>(nt), 0.0);
     std::vector<long> count(static_cast<std::size_t>(nt), 0);
 #pragma omp parallel
     {
@@ -743,6 +765,9 @@ void Simulation::compute_wall_forces() {
           if constexpr (kEnergy)
             e.strain += hertz_strain_energy(e_star, r_star, g.overlap);
         }
+        if constexpr (kEnergy)
+          if (contact_extension_)
+            e.strain += contact_extension_->wall_energy(w, i, g.overlap);
         Vec3 tq = a * cross(g.normal, f);
         if (rolling) {
           // A wall does not turn: the rolling radius and inertia are the sphere's own.
@@ -770,7 +795,6 @@ void Simulation::compute_wall_forces() {
           strain += e.strain;
           damping += e.damping;
           friction += e.friction;
-          work[t] += dot(f, g.wall_velocity) * dt;
         }
       }
       sums_[t].strain += strain;
@@ -786,7 +810,6 @@ void Simulation::compute_wall_forces() {
       wall.normal_force += fn_sum[t];
       wall.stiffness_sum += k_sum[t];
       wall.n_contacts += count[t];
-      sums_[t].external += work[t];
     }
   }
 }
@@ -797,7 +820,12 @@ void Simulation::integrate() {
   else
     integrate_impl<false>();
   for (auto& w : walls_) {
+    const Vec3 v_before = w.velocity;
+    const double vr_before = w.radial_velocity;
     w.update_servo(dt_);
+    if (energy_on_)
+      energy_.external_work += boundary_work(w, 0.5 * (v_before + w.velocity),
+                                             0.5 * (vr_before + w.radial_velocity), dt_);
     w.advance(dt_);
   }
   time_ += dt_;
@@ -1116,6 +1144,29 @@ void Simulation::for_each_wall_contact(
       f(i, p.position(i) + (p.radius[i] - 0.5 * g.overlap) * g.normal, force);
     }
   }
+}
+
+double Simulation::extension_energy() const {
+  if (!contact_extension_ || !neighbors_.built_for(particles_.size()))
+    return 0.0;
+  const ParticleSystem& p = particles_;
+  double energy = 0.0;
+  neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t s, const Vec3&) {
+    const Vec3& shift = domain_.shift_vector(s);
+    const double overlap = p.radius[i] + p.radius[j] - norm(p.position(j) + shift - p.position(i));
+    if (overlap > 0.0)
+      energy += contact_extension_->pair_energy(i, j, shift, overlap);
+  });
+  for (std::size_t w = 0; w < walls_.size(); ++w)
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (p.is_removed(i))
+        continue;
+      const WallContactGeometry g = walls_[w].contact(p.position(i), p.radius[i]);
+      if (!(g.overlap > 0.0))
+        continue;
+      energy += contact_extension_->wall_energy(w, i, g.overlap);
+    }
+  return energy;
 }
 
 double Simulation::unbalanced_force_ratio() const {

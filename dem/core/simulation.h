@@ -40,8 +40,11 @@ class ForceCoupling {
 /// is the solid's plus the water's). The force acts along the contact normal, so it adds no
 /// torque; its stiffness enters critical_time_step() and the wall servo gains. Indices are the
 /// current particle indices. After the extension's stiffness changes, call Simulation::setup()
-/// again so that the time step is checked against the new limit. The energy budget does not
-/// include the extension's strain energy.
+/// again so that the time step is checked against the new limit.
+/// The energy budget counts the extension's strain energy (pair_energy, wall_energy). One that
+/// changes its stiffness or rest overlaps between steps changes that energy at a fixed geometry;
+/// it reports the change with Simulation::add_external_work() (extension_energy() before and
+/// after), so that the balance stays closed.
 class ContactNormalExtension {
  public:
   virtual ~ContactNormalExtension() = default;
@@ -54,6 +57,17 @@ class ContactNormalExtension {
   /// The same at the contact of particle i with wall number `wall`.
   virtual double wall_force(std::size_t wall, std::size_t i, double overlap) const = 0;
   virtual double wall_stiffness(std::size_t wall, std::size_t i) const = 0;
+  /// Strain energy of the extension at that contact (J); by default that of a linear spring of
+  /// the stiffness above, F^2 / (2 k).
+  virtual double pair_energy(std::size_t i, std::size_t j, const Vec3& shift,
+                             double overlap) const {
+    const double f = pair_force(i, j, shift, overlap), k = pair_stiffness(i, j);
+    return k > 0.0 ? 0.5 * f * f / k : 0.0;
+  }
+  virtual double wall_energy(std::size_t wall, std::size_t i, double overlap) const {
+    const double f = wall_force(wall, i, overlap), k = wall_stiffness(wall, i);
+    return k > 0.0 ? 0.5 * f * f / k : 0.0;
+  }
 };
 
 struct IntegrationParameters {
@@ -119,7 +133,14 @@ class Simulation : public Checkpointable {
   void set_threads(int n_threads);
   int threads() const { return n_threads_; }
   void enable_energy(bool on);
+  bool energy_enabled() const { return energy_on_; }
   const EnergyBudget& energy() const { return energy_; }
+  /// Energy given to the particles between two steps by an agent outside the engine (J), added
+  /// to the budget's external work while the book-keeping runs.
+  void add_external_work(double work);
+  /// Strain energy the contact extension stores at the current positions, F^2 / (2 k) summed
+  /// over the particle-particle and particle-wall contacts in overlap (J); 0 without extension.
+  double extension_energy() const;
 
   /// Critical time step (s), thesis Eq. 3.21 as PFC: linear law min sqrt(m / k_sum) over
   /// particles, k_sum the stiffness of the contacts, walls and bonds acting now (the particle's
@@ -234,6 +255,26 @@ class Simulation : public Checkpointable {
   bool bond_map_valid_ = false;
   std::size_t bond_map_builds_ = 0, bond_map_size_ = 0;
   std::vector<std::vector<std::pair<std::size_t, BondFailure>>> bond_failures_;  // per thread
+};
+
+/// Scope over which a contact extension changes its stiffness or rest overlaps between steps:
+/// the change of its stored energy at the fixed geometry (extension_energy() at the end less at
+/// the start) goes into the energy budget as external work, also when the scope is left by an
+/// exception. Nested scopes would count the inner change twice.
+class ExtensionEnergyChange {
+ public:
+  explicit ExtensionEnergyChange(Simulation& sim)
+      : sim_(sim), before_(sim.energy_enabled() ? sim.extension_energy() : 0.0) {}
+  ~ExtensionEnergyChange() {
+    if (sim_.energy_enabled())
+      sim_.add_external_work(sim_.extension_energy() - before_);
+  }
+  ExtensionEnergyChange(const ExtensionEnergyChange&) = delete;
+  ExtensionEnergyChange& operator=(const ExtensionEnergyChange&) = delete;
+
+ private:
+  Simulation& sim_;
+  double before_;
 };
 
 }  // namespace sandbridge::dem

@@ -158,6 +158,14 @@ class SignedWaterElements final : public ContactNormalExtension {
   double wall_stiffness(std::size_t wall, std::size_t i) const override {
     return water_.wall_stiffness(wall, i);
   }
+  // A negative spring stores negative energy, -F^2 / (2 k).
+  double pair_energy(std::size_t i, std::size_t j, const Vec3& shift,
+                     double overlap) const override {
+    return sign * water_.pair_energy(i, j, shift, overlap);
+  }
+  double wall_energy(std::size_t wall, std::size_t i, double overlap) const override {
+    return sign * water_.wall_energy(wall, i, overlap);
+  }
 
  private:
   const WaterElements& water_;
@@ -407,7 +415,10 @@ TriaxialResult run_triaxial_test(const TriaxialTestParameters& q,
       signed_modulus = most_negative;
       ++result.clamped_updates;
     }
-    signed_water.sign = signed_modulus < 0.0 ? -1.0 : 1.0;
+    {
+      const ExtensionEnergyChange work(sim);
+      signed_water.sign = signed_modulus < 0.0 ? -1.0 : 1.0;
+    }
     water.set_virtual_modulus(std::abs(signed_modulus));
   }
   return result;

@@ -31,6 +31,7 @@ std::size_t WaterElements::slot(std::size_t i) const {
 }
 
 void WaterElements::begin_undrained(double virtual_water_modulus) {
+  const ExtensionEnergyChange work(sim_);
   const ParticleSystem& p = sim_.particles();
   for (std::uint32_t id : p.id)  // particles added since construction
     if (id >= stiffness_.size())
@@ -43,7 +44,8 @@ void WaterElements::begin_undrained(double virtual_water_modulus) {
     for (std::size_t i = 0; i < p.size(); ++i)
       reference_wall_overlap_[w][slot(i)] =
           std::max(0.0, sim_.walls()[w].contact(p.position(i), p.radius[i]).overlap);
-  set_virtual_modulus(virtual_water_modulus);
+  set_modulus_without_check(virtual_water_modulus);
+  sim_.setup();  // the stiffer contacts lower the critical time step
 }
 
 void WaterElements::set_modulus_without_check(double virtual_water_modulus) {
@@ -56,6 +58,7 @@ void WaterElements::set_modulus_without_check(double virtual_water_modulus) {
 }
 
 void WaterElements::set_virtual_modulus(double virtual_water_modulus) {
+  const ExtensionEnergyChange work(sim_);
   set_modulus_without_check(virtual_water_modulus);
   sim_.setup();  // the stiffer contacts lower the critical time step
 }
@@ -71,6 +74,7 @@ void WaterElements::set_dissipation(const std::vector<double>& beta) {
                                 " factors for " + std::to_string(p.size()) + " particles");
   if (stiffness_at_dissipation_.size() != stiffness_.size())
     throw std::logic_error("water-element dissipation: begin_dissipation() was not called");
+  const ExtensionEnergyChange work(sim_);  // drainage takes the energy of the softened water
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (!(beta[i] >= 0.0 && beta[i] <= 1.0))
       throw InputError("dissipation target", format_number(beta[i]),
@@ -229,6 +233,7 @@ double calibrate_virtual_modulus(WaterElements& water, double target, double n_a
   if (!(target > 0.0))
     throw InputError("target pore pressure for the water stiffness", format_number(target),
                      "> 0 Pa (the drained increment must compress the sample)");
+  const ExtensionEnergyChange work(water.sim_);
   const auto pressure = [&](double modulus) {
     water.set_modulus_without_check(modulus);
     const SampleStresses s = average_stresses(measure_particle_stresses(water.sim_, water, n_avg));

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -163,6 +165,46 @@ TEST(RadiusExpansion, BoxReachesItsPorosityAndTakesThreeUnequalStresses) {
   EXPECT_NEAR(c.wall_stress[0], 1.0e5, 1.0e3);
   EXPECT_NEAR(c.wall_stress[3], 1.5e5, 1.5e3);
   EXPECT_NEAR(c.wall_stress[5], 2.0e5, 2.0e3);
+}
+
+// Energy conservation with moving walls: the work of the servo walls equals the change of the
+// kinetic and strain energy plus the friction, dashpot and local damping losses while a packed
+// sample is consolidated (plane walls of a box; the radial servo of a cylinder). The wall work
+// uses the integrator's mid-step rule, exact for a linear spring; what is left is the step in
+// which a contact opens or closes, so the balance is asked to hold to 0.1 % (the wall work
+// taken with the servo's lagged velocity alone misses by 0.6-1 % here).
+void expect_energy_balance(Simulation& sim, const std::function<void()>& load) {
+  sim.enable_energy(true);
+  load();
+  const EnergyBudget& e = sim.energy();
+  std::printf(
+      "boundary work %.4e J, strain %.4e J, kinetic %.3e J, friction %.4e J, damping "
+      "%.4e J, balance error %.2e\n",
+      e.external_work, e.strain - e.initial, e.kinetic, e.friction,
+      e.local_damping + e.contact_damping, e.balance_error());
+  EXPECT_GT(std::abs(e.external_work), 0.1 * e.strain) << "the walls did too little to test";
+  EXPECT_LT(std::abs(e.balance_error()), 1e-3);
+}
+
+TEST(EnergyBudget, ServoWallsOfABoxDoTheWorkTheSampleStoresAndDissipates) {
+  Simulation sim;
+  soft_contacts(sim);
+  RadiusExpansionParameters q = small_cylinder();
+  q.vessel.shape = VesselShape::box;
+  q.vessel.lower = {0, 0, 0};
+  q.vessel.upper = {6e-3, 7e-3, 8e-3};
+  const PackingResult r = pack_by_radius_expansion(sim, q);
+  expect_energy_balance(sim, [&] {
+    consolidate_box(sim, r.walls.first, {1.0e5, 1.5e5, 2.0e5}, 0.01, 0.01, 200000);
+  });
+}
+
+TEST(EnergyBudget, RadialServoOfACylinderDoesTheWorkTheSampleStoresAndDissipates) {
+  Simulation sim;
+  soft_contacts(sim);
+  const PackingResult r = pack_by_radius_expansion(sim, small_cylinder());
+  expect_energy_balance(
+      sim, [&] { consolidate_cylinder(sim, r.walls, 2.0e5, 1.0e5, 0.01, 0.01, 200000); });
 }
 
 TEST(RadiusExpansion, AnUnreachablePorosityIsReportedWithWhatWasReached) {

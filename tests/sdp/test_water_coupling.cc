@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "dem/contact/kernels.h"
 #include "dem/core/simulation.h"
@@ -101,6 +102,41 @@ TEST(WaterCoupling, SpatialRenumberingKeepsTheWaterElements) {
   sim.step(200);  // and the run goes on from the same state
   const SampleStresses later = average_stresses(measure_particle_stresses(sim, water, 0.48));
   EXPECT_NEAR(later.pore_pressure, before.pore_pressure, 1e-3 * before.pore_pressure);
+}
+
+TEST(WaterCoupling, EnergyBudgetCountsTheWaterSpringsAndTheirStiffnessChanges) {
+  // Energy conservation with water elements: the boundary work of the servo walls equals the
+  // solid and water strain energy plus the dissipation, within 1 %, through an undrained load, a
+  // stiffer water modulus (Eq. 4.53) and a drainage (Eq. 4.46) between the load steps. A change
+  // of the water stiffness at a fixed geometry is work done on the sample from outside the step.
+  Simulation sim;
+  sim.contact().contact_modulus = kSolid / (4.0 * kRadius);
+  CubicLattice lattice;
+  lattice.nx = lattice.ny = lattice.nz = 3;
+  lattice.radius = kRadius;
+  const std::size_t first = add_cubic_lattice_in_box(sim, lattice, 7e7, 0.0);
+  sim.setup();
+  WaterElements water(sim);
+  water.begin_undrained(1.4e10);
+  sim.enable_energy(true);
+  consolidate_box(sim, first, {1e6, 1e6, 1e6}, 1e-3, 1e-3, 100000);
+  const double stored_before = sim.extension_energy();
+  ASSERT_GT(stored_before, 0.1 * sim.energy().strain) << "the water carries little of the load";
+  const double work_before = sim.energy().external_work;
+  water.set_virtual_modulus(2.8e10);
+  const double jump = sim.energy().external_work - work_before;
+  // The water springs at the same overlaps store about twice the energy.
+  EXPECT_GT(jump, 0.5 * stored_before);
+  EXPECT_NEAR(jump, sim.extension_energy() - stored_before, 1e-12 * stored_before);
+  consolidate_box(sim, first, {2e6, 2e6, 2e6}, 1e-3, 1e-3, 100000);
+  water.begin_dissipation();
+  water.set_dissipation(std::vector<double>(sim.particles().size(), 0.5));
+  consolidate_box(sim, first, {2e6, 2e6, 2e6}, 1e-3, 1e-3, 100000);
+  const EnergyBudget& e = sim.energy();
+  std::printf("external work %.4e J, strain %.4e J, dissipated %.4e J, balance error %.2e\n",
+              e.external_work, e.strain, e.local_damping + e.contact_damping + e.friction,
+              e.balance_error());
+  EXPECT_LT(std::abs(e.balance_error()), 0.01);
 }
 
 TEST(WaterCoupling, CriticalTimeStepIncludesTheWaterStiffness) {
