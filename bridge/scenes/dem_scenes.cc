@@ -152,13 +152,16 @@ constexpr long rows_per_snapshot = 10;
 
 void add_history_row(const dem::Simulation& sim, ConsolidationProgress& state) {
   const auto& w = sim.walls();
+  const dem::EnergyBudget& e = sim.energy();
   const std::size_t f = state.first_wall;
   state.history.rows.push_back(
       {static_cast<double>(state.consolidation_steps + state.hold_steps), sim.time(),
        0.5 * (w[f].stress() + w[f + 1].stress()), 0.5 * (w[f + 2].stress() + w[f + 3].stress()),
        0.5 * (w[f + 4].stress() + w[f + 5].stress()), state.result.unbalanced_force_ratio,
        2.0 * static_cast<double>(sim.statistics().n_contacts) /
-           static_cast<double>(sim.particles().size())});
+           static_cast<double>(sim.particles().size()),
+       e.external_work, e.strain, e.kinetic, e.friction, e.contact_damping + e.local_damping,
+       e.balance_error()});
 }
 
 void run_consolidation(const dealii::ParameterHandler& prm, RunContext& context) {
@@ -175,7 +178,13 @@ void run_consolidation(const dealii::ParameterHandler& prm, RunContext& context)
                            "sigma_y [Pa]",
                            "sigma_z [Pa]",
                            "unbalanced force ratio [1]",
-                           "contacts per particle [1]"};
+                           "contacts per particle [1]",
+                           "boundary work [J]",
+                           "strain energy [J]",
+                           "kinetic energy [J]",
+                           "friction loss [J]",
+                           "damping loss [J]",
+                           "energy balance error [1]"};
   // Snapshots for ParaView: the sample as placed, every 20,000 steps, and at the end, with the
   // per-particle contact force, stress and bonded neighbours; the broken bonds so far as their
   // own point set.
@@ -201,6 +210,9 @@ void run_consolidation(const dealii::ParameterHandler& prm, RunContext& context)
     for (std::size_t k = 0; k < 6; ++k)
       sim.walls()[state.first_wall + k].servo_max_velocity = scene.box.servo_max_velocity;
     sim.setup();
+    // The energy budget from the first step: the walls' work against what the sample stores
+    // and dissipates (a restored run carries it on from its checkpoint).
+    sim.enable_energy(true);
     context.timer().add(
         "sample", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     snapshot();
@@ -295,6 +307,17 @@ void run_consolidation(const dealii::ParameterHandler& prm, RunContext& context)
   res["measurement_coordination"] = m.coordination;
   res["measurement_stress_Pa"] = {m.stress[0], m.stress[4], m.stress[8]};
   res["measurement_particles"] = m.n_particles;
+  const dem::EnergyBudget& e = sim.energy();
+  res["energy_J"] = {{"boundary_work", e.external_work},
+                     {"strain", e.strain},
+                     {"kinetic", e.kinetic},
+                     {"friction", e.friction},
+                     {"damping", e.contact_damping + e.local_damping},
+                     {"balance_error", e.balance_error()}};
+  context.log("energy: boundary work " + dem::format_number(e.external_work) + " J, stored " +
+              dem::format_number(e.strain + e.kinetic) + " J, dissipated " +
+              dem::format_number(e.friction + e.contact_damping + e.local_damping) +
+              " J, balance error " + dem::format_number(e.balance_error()));
   context.log("measurement sphere porosity " + std::to_string(m.porosity) + ", mean stress " +
               std::to_string(m.mean_stress()) + " Pa");
 
