@@ -64,14 +64,6 @@ if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
   add_compile_options(-O3)
 endif()
 
-# Version and git revision, baked into the binary for summary.json.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE SANDBRIDGE_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT SANDBRIDGE_GIT_REVISION)
-  set(SANDBRIDGE_GIT_REVISION "unknown")
-endif()
-
 # ---- Modules --------------------------------------------------------------------------------------
 add_subdirectory(dem)
 add_subdirectory(dem/spf)

@@ -11,6 +11,7 @@
 #include "bridge/run/run_context.h"
 #include "bridge/scenes/scene.h"
 #include "dem/io/checkpoint_file.h"
+#include "git_revision.h"
 
 namespace sandbridge::apps {
 

@@ -1,4 +1,5 @@
 #include "apps/cli/commands.h"
+#include "git_revision.h"
 
 namespace sandbridge::apps {
 
