@@ -79,6 +79,15 @@ RadiusExpansionParameters small_cylinder() {
   return q;
 }
 
+/// The same grains in a 6 x 7 x 8 mm box.
+RadiusExpansionParameters small_box() {
+  RadiusExpansionParameters q = small_cylinder();
+  q.vessel.shape = VesselShape::box;
+  q.vessel.lower = {0, 0, 0};
+  q.vessel.upper = {6e-3, 7e-3, 8e-3};
+  return q;
+}
+
 void soft_contacts(Simulation& sim) {
   sim.contact().contact_modulus = 1.0e8;
   sim.contact().friction = 0.5;
@@ -153,10 +162,7 @@ TEST(RadiusExpansion, HollowCylinderKeepsTheHoleFree) {
 TEST(RadiusExpansion, BoxReachesItsPorosityAndTakesThreeUnequalStresses) {
   Simulation sim;
   soft_contacts(sim);
-  RadiusExpansionParameters q = small_cylinder();
-  q.vessel.shape = VesselShape::box;
-  q.vessel.lower = {0, 0, 0};
-  q.vessel.upper = {6e-3, 7e-3, 8e-3};
+  const RadiusExpansionParameters q = small_box();
   const PackingResult r = pack_by_radius_expansion(sim, q);
   EXPECT_TRUE(r.target_reached) << r.message;
   const ConsolidationResult c =
@@ -189,10 +195,7 @@ void expect_energy_balance(Simulation& sim, const std::function<void()>& load) {
 TEST(EnergyBudget, ServoWallsOfABoxDoTheWorkTheSampleStoresAndDissipates) {
   Simulation sim;
   soft_contacts(sim);
-  RadiusExpansionParameters q = small_cylinder();
-  q.vessel.shape = VesselShape::box;
-  q.vessel.lower = {0, 0, 0};
-  q.vessel.upper = {6e-3, 7e-3, 8e-3};
+  const RadiusExpansionParameters q = small_box();
   const PackingResult r = pack_by_radius_expansion(sim, q);
   expect_energy_balance(sim, [&] {
     consolidate_box(sim, r.walls.first, {1.0e5, 1.5e5, 2.0e5}, 0.01, 0.01, 200000);
