@@ -141,9 +141,12 @@ void check_oedometer(const dealii::ParameterHandler& prm) {
 
 void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& context) {
   const dem::sdp::OedometerParameters q = read_oedometer(prm);
-  context.log("SDP oedometer consolidation, " + std::to_string(q.nx) + " x " +
-              std::to_string(q.ny) + " x " + std::to_string(q.n_layers) +
-              " simple cubic spheres, dissipation " + q.dissipation + ", targets " + q.targets);
+  context.log("SDP oedometer consolidation, " +
+              (q.packing == "irregular"
+                   ? "irregular packing, " + std::to_string(q.n_layers) + " layers"
+                   : std::to_string(q.nx) + " x " + std::to_string(q.ny) + " x " +
+                         std::to_string(q.n_layers) + " simple cubic spheres") +
+              ", dissipation " + q.dissipation + ", targets " + q.targets);
   auto progress = context.progress("oedometer", "%", 100);
   const auto t0 = std::chrono::steady_clock::now();
   const dem::sdp::OedometerResult r =
@@ -185,6 +188,8 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
   res["particles"] = r.n_particles;
   res["converged"] = r.converged;
   res["seated_porosity"] = r.seated_porosity;
+  if (!r.porosity_message.empty())
+    context.log(r.porosity_message);
   res["volume_compressibility_per_Pa"] = r.volume_compressibility;
   res["skempton_B"] = r.skempton_b;
   res["initial_pore_pressure_Pa"] = r.initial_pore_pressure;

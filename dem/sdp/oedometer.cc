@@ -1,11 +1,15 @@
 #include "dem/sdp/oedometer.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include "dem/core/simulation.h"
 #include "dem/packing/box_sample.h"
+#include "dem/packing/radius_expansion.h"
+#include "dem/packing/size_distribution.h"
 #include "dem/sdp/cubic_lattice.h"
 #include "dem/sdp/sample_volume.h"
 #include "dem/sdp/terzaghi.h"
@@ -39,6 +43,33 @@ std::vector<double> parse_time_factors(const std::string& path, const std::strin
   if (out.empty())
     throw InputError(path, text, "at least one time factor");
   return out;
+}
+
+/// Table 4.6's dense sample: equal spheres grown in the box to the target porosity by radius
+/// expansion (without friction unless `preparation friction` says otherwise).
+PackingResult grow_irregular_sample(Simulation& sim, const OedometerParameters& q) {
+  RadiusExpansionParameters p;
+  p.vessel.shape = VesselShape::box;
+  p.vessel.lower = {0.0, 0.0, 0.0};
+  p.vessel.upper = {q.box_length, q.box_length, q.box_height};
+  p.sizes = SizeDistribution::uniform(q.radius, q.radius);
+  p.density = q.density;
+  p.target_porosity = q.target_porosity;
+  p.seed = static_cast<std::uint64_t>(q.seed);
+  p.friction = q.preparation_friction;
+  p.wall_stiffness = q.wall_stiffness;
+  return pack_by_radius_expansion(sim, p);
+}
+
+/// Empty when the seated porosity (Eq. 4.68-4.74) is within the tolerance of the target, else
+/// what was reached: the spheres rearrange during seating, and a box a few diameters high is
+/// looser near its walls than the bulk.
+std::string porosity_check(const OedometerParameters& q, double seated_porosity) {
+  if (std::abs(seated_porosity - q.target_porosity) <= q.porosity_tolerance)
+    return {};
+  return "Oedometer/target porosity " + format_number(q.target_porosity) +
+         " not reached: the seated sample has porosity " + format_number(seated_porosity) +
+         " (Eq. 4.68-4.74, tolerance " + format_number(q.porosity_tolerance) + ")";
 }
 
 /// Cycles with the top wall under servo at `target` and the other walls fixed until the top
@@ -100,6 +131,25 @@ struct LayeredColumn {
 
 void OedometerParameters::declare_parameters(ParameterSchema& s) {
   s.enter_subsection("Oedometer");
+  s.declare_selection("packing", "simple cubic", {"simple cubic", "irregular"},
+                      "simple cubic: the loose lattice of Tables 4.4-4.5; irregular: equal "
+                      "spheres grown by radius expansion in a box to the target porosity and "
+                      "seated isotropically, the dense packing of Tables 4.6-4.7.");
+  s.declare_real("box length", 0.075, 1e-6, 100.0, "m",
+                 "Irregular packing: x and y side of the box the spheres are grown in (Table 4.6: "
+                 "75 mm).");
+  s.declare_real("box height", 0.015, 1e-6, 100.0, "m",
+                 "Irregular packing: z side of that box (Table 4.6: 15 mm).");
+  s.declare_real("target porosity", 0.389, 0.2, 0.95, "1",
+                 "Irregular packing: porosity the radius expansion fills the box to; the number "
+                 "of spheres follows from it (Table 4.6: 0.389).");
+  s.declare_real("porosity tolerance", 0.01, 0.0, 1.0, "1",
+                 "Irregular packing: largest distance of the seated porosity (Eq. 4.68-4.74) from "
+                 "the target porosity before the run reports the target as not reached.");
+  s.declare_real("preparation friction", 0.0, 0.0, 10.0, "1",
+                 "Irregular packing: particle friction while the spheres are grown by radius "
+                 "expansion; the seating and the test use `friction`.");
+  s.declare_integer("seed", 1, 0, 2147483647, "Irregular packing: seed of the placement.");
   s.declare_integer("spheres along x", 25, 1, 100000, "Simple cubic lattice: spheres along x.");
   s.declare_integer("spheres along y", 25, 1, 100000, "Simple cubic lattice: spheres along y.");
   s.declare_integer("layers", 5, 1, 100000,
@@ -163,6 +213,13 @@ void OedometerParameters::declare_parameters(ParameterSchema& s) {
 void OedometerParameters::parse_parameters(const ParameterValues& given) {
   ParameterValues v = given;
   v.enter_subsection("Oedometer");
+  packing = v.get_text("packing");
+  box_length = v.get_real("box length");
+  box_height = v.get_real("box height");
+  target_porosity = v.get_real("target porosity");
+  porosity_tolerance = v.get_real("porosity tolerance");
+  preparation_friction = v.get_real("preparation friction");
+  seed = v.get_integer("seed");
   nx = static_cast<int>(v.get_integer("spheres along x"));
   ny = static_cast<int>(v.get_integer("spheres along y"));
   n_layers = static_cast<int>(v.get_integer("layers"));
@@ -202,6 +259,13 @@ void OedometerParameters::parse_parameters(const ParameterValues& given) {
     throw InputError(v.full_path("load increment"), format_number(load_increment), "> 0 Pa");
   if (!(conductivity > 0.0))
     throw InputError(v.full_path("hydraulic conductivity"), format_number(conductivity), "> 0 m/s");
+  if (packing == "irregular" && !(2.0 * radius < box_length))
+    throw InputError(v.full_path("box length"), format_number(box_length),
+                     "longer than one sphere diameter " + format_number(2.0 * radius) + " m");
+  if (packing == "irregular" && !(2.0 * radius * n_layers <= box_height))
+    throw InputError(v.full_path("box height"), format_number(box_height),
+                     "at least one sphere diameter per drainage layer: " +
+                         std::to_string(n_layers) + " x " + format_number(2.0 * radius) + " m");
   if (!(water_unit_weight > 0.0))
     throw InputError(v.full_path("water unit weight"), format_number(water_unit_weight),
                      "> 0 N/m^3");
@@ -216,22 +280,43 @@ OedometerResult run_oedometer(const OedometerParameters& q,
   };
   Simulation sim;
   sim.contact().contact_modulus = q.particle_stiffness / (4.0 * q.radius);  // Eq. 4.31
+  const bool irregular = q.packing == "irregular";
+  // The irregular sample grows with the preparation friction (pack_by_radius_expansion sets it
+  // and restores this one) and is seated with the test friction: frictionless, the grown
+  // sample would rearrange while its walls settle to the seating stress and loosen (0.44
+  // instead of 0.39 in a 21 x 21 x 15 mm box); with friction it keeps the porosity it grew to.
   sim.contact().friction = q.friction;
-  CubicLattice lattice;
-  lattice.nx = q.nx;
-  lattice.ny = q.ny;
-  lattice.nz = q.n_layers * q.spheres_per_layer;
-  lattice.radius = q.radius;
-  lattice.density = q.density;
-  const std::size_t first = add_cubic_lattice_in_box(sim, lattice, q.wall_stiffness, 0.0);
-  sim.setup();
   OedometerResult result;
+  std::size_t first = 0;
+  if (irregular) {
+    const PackingResult packing = grow_irregular_sample(sim, q);
+    first = packing.walls.first;
+    result.expansion_porosity = packing.porosity;
+    result.expansion_stress = packing.mean_wall_stress;
+  } else {
+    CubicLattice lattice;
+    lattice.nx = q.nx;
+    lattice.ny = q.ny;
+    lattice.nz = q.n_layers * q.spheres_per_layer;
+    lattice.radius = q.radius;
+    lattice.density = q.density;
+    first = add_cubic_lattice_in_box(sim, lattice, q.wall_stiffness, 0.0);
+  }
+  sim.setup();
   result.n_particles = sim.particles().size();
+  // Pore pressure: the vertical water stress in the lattice (only its vertical contacts carry
+  // force), the mean of Eq. 5.1 in the irregular packing.
+  const std::array<double, 3> pressure_weights =
+      irregular ? std::array<double, 3>{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}
+                : std::array<double, 3>{0.0, 0.0, 1.0};
 
-  // Seating under an isotropic load, then the lateral and bottom walls are fixed.
-  const ConsolidationResult seat =
-      consolidate_box(sim, first, {q.seating_stress, q.seating_stress, q.seating_stress},
-                      q.stress_tolerance, q.unbalanced_force_tolerance, q.max_steps);
+  // Seating under an isotropic load (the grown irregular sample to the thesis's 1 % unbalanced
+  // force), then the lateral and bottom walls are fixed.
+  const ConsolidationResult seat = consolidate_box(
+      sim, first, {q.seating_stress, q.seating_stress, q.seating_stress},
+      irregular ? std::max(0.01, q.stress_tolerance) : q.stress_tolerance,
+      irregular ? std::max(0.01, q.unbalanced_force_tolerance) : q.unbalanced_force_tolerance,
+      q.max_steps);
   result.converged = seat.converged;
   for (std::size_t k = 0; k < 6; ++k) {
     sim.walls()[first + k].servo = false;
@@ -242,6 +327,8 @@ OedometerResult run_oedometer(const OedometerParameters& q,
   water.begin_undrained(0.0);
   const SampleVolumes seated = box_sample_volumes(sim, first);
   result.seated_porosity = seated.porosity();
+  if (irregular)
+    result.porosity_message = porosity_check(q, result.seated_porosity);
   const double area =
       seated.total / (sim.walls()[first + 5].point.z - sim.walls()[first + 4].point.z);
   sim.walls()[first + 5].area = area;
@@ -258,7 +345,7 @@ OedometerResult run_oedometer(const OedometerParameters& q,
       skempton_b(result.seated_porosity, q.water_compressibility, result.volume_compressibility);
   result.calibrated_modulus = calibrate_virtual_modulus(
       water, pore_pressure_from_volumes(seated, drained, q.water_compressibility).linear,
-      drained.porosity(), {0.0, 0.0, 1.0});
+      drained.porosity(), pressure_weights);
   report("drained increment", 0.15);
 
   // Undrained loading of the seated sample.
@@ -269,19 +356,27 @@ OedometerResult run_oedometer(const OedometerParameters& q,
   const double z_bottom = sim.walls()[first + 4].point.z;
   const double z_top0 = sim.walls()[first + 5].point.z;
   result.height = z_top0 - z_bottom;
-  const auto layer_of = [&](std::size_t i) {
+  // Each particle keeps the drainage layer its centre is in after the undrained load (Fig. 4.26,
+  // 4.32): by stable id, since the engine renumbers particles spatially.
+  std::vector<int> layer_by_id;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    const std::size_t id = sim.particles().id[i];
     const int l = static_cast<int>((sim.particles().z[i] - z_bottom) / result.height * q.n_layers);
-    return std::clamp(l, 0, q.n_layers - 1);
-  };
+    layer_by_id.resize(std::max(layer_by_id.size(), id + 1), 0);
+    layer_by_id[id] = std::clamp(l, 0, q.n_layers - 1);
+  }
+  const auto layer_of = [&](std::size_t i) { return layer_by_id[sim.particles().id[i]]; };
   const auto layer_pressures = [&]() {
     const ParticleStresses s =
         measure_particle_stresses(sim, water, box_sample_volumes(sim, first).porosity());
     std::vector<double> sum(static_cast<std::size_t>(q.n_layers), 0.0), count(sum);
     double all = 0.0;
     for (std::size_t i = 0; i < sim.particles().size(); ++i) {
-      sum[static_cast<std::size_t>(layer_of(i))] += s.water[i][2];  // Eq. 5.2 along z
+      const double u = pressure_weights[0] * s.water[i][0] + pressure_weights[1] * s.water[i][1] +
+                       pressure_weights[2] * s.water[i][2];  // Eq. 5.1-5.2
+      sum[static_cast<std::size_t>(layer_of(i))] += u;
       count[static_cast<std::size_t>(layer_of(i))] += 1.0;
-      all += s.water[i][2];
+      all += u;
     }
     for (std::size_t l = 0; l < sum.size(); ++l)
       sum[l] /= std::max(1.0, count[l]);

@@ -22,6 +22,8 @@
 // In a simple cubic lattice under one-dimensional compression only the vertical contacts carry
 // force, so the pore pressure is read as the vertical water stress u_(m)zz (Eq. 5.2 along z); the
 // mean of Eq. 5.1 would be a third of it. The water stiffness is calibrated on that component.
+// The irregular packing (4.3.3.2, Tables 4.6-4.7) transmits force along every axis, and its pore
+// pressure is the mean of Eq. 5.1, on which the water stiffness is then calibrated.
 
 #include <functional>
 #include <string>
@@ -35,9 +37,18 @@ struct OedometerParameters {
   static void declare_parameters(ParameterSchema& schema);
   void parse_parameters(const ParameterValues& values);
 
-  int nx = 25, ny = 25;       ///< spheres across (Table 4.4: 75 mm / 3 mm)
-  int n_layers = 5;           ///< drainage layers (Fig. 4.26)
-  int spheres_per_layer = 1;  ///< spheres in the height of one layer (Table 4.4: 1)
+  /// "simple cubic" (the loose packing, Tables 4.4-4.5) or "irregular" (random spheres
+  /// compacted by servo walls, the dense packing of Tables 4.6-4.7).
+  std::string packing = "simple cubic";
+  double box_length = 0.075;          ///< irregular: x and y of the box (m), Table 4.6
+  double box_height = 0.015;          ///< irregular: z of the box (m), Table 4.6
+  double target_porosity = 0.389;     ///< irregular: of the radius expansion (Table 4.6)
+  double porosity_tolerance = 0.01;   ///< irregular: seated porosity against the target
+  double preparation_friction = 0.0;  ///< irregular: while the spheres grow and are seated
+  long seed = 1;                      ///< irregular: seed of the placement
+  int nx = 25, ny = 25;               ///< spheres across (Table 4.4: 75 mm / 3 mm)
+  int n_layers = 5;                   ///< drainage layers (Fig. 4.26)
+  int spheres_per_layer = 1;          ///< spheres in the height of one layer (Table 4.4: 1)
   double radius = 1.5e-3;
   double density = 2650.0;
   double particle_stiffness = 1.4e5;  ///< N/m, Table 4.4
@@ -87,7 +98,12 @@ struct OedometerState {
 
 struct OedometerResult {
   std::size_t n_particles = 0;
-  double seated_porosity = 0.0;
+  double expansion_porosity = 0.0;  ///< irregular: after the radius expansion, each point once
+  double expansion_stress = 0.0;    ///< irregular: mean wall stress after the expansion (Pa)
+  double seated_porosity = 0.0;     ///< Eq. 4.68-4.74
+  /// Irregular: empty when the seated porosity is within the tolerance of the target, else what
+  /// was reached.
+  std::string porosity_message;
   double height = 0.0;                       ///< m, at the start of dissipation (drainage path)
   double volume_compressibility = 0.0;       ///< m_v (1/Pa), Eq. 4.60, drained increment
   double skempton_b = 0.0;                   ///< 1 / (1 + n0 C_w / m_v)

@@ -3,7 +3,7 @@ add_executable(test_sdp test_water_element.cc)
 target_link_libraries(test_sdp PRIVATE sandbridge_sdp GTest::gtest_main sandbridge_warnings)
 gtest_discover_tests(test_sdp DISCOVERY_TIMEOUT 60)
 # Water elements in the DEM engine and the chapter 4 cases against Skempton B and Terzaghi.
-add_executable(test_sdp_coupling test_water_coupling.cc)
+add_executable(test_sdp_coupling test_water_coupling.cc test_oedometer_irregular.cc)
 target_link_libraries(test_sdp_coupling PRIVATE sandbridge_sdp GTest::gtest_main sandbridge_warnings)
 gtest_discover_tests(test_sdp_coupling DISCOVERY_TIMEOUT 60)
 # One-dimensional consolidation on the SPF Darcy grid and the oedometer coupled to it.
