@@ -366,25 +366,38 @@ OedometerResult run_oedometer(const OedometerParameters& q,
     layer_by_id[id] = std::clamp(l, 0, q.n_layers - 1);
   }
   const auto layer_of = [&](std::size_t i) { return layer_by_id[sim.particles().id[i]]; };
-  const auto layer_pressures = [&]() {
+  // Layer means of the particle pore pressure (Eq. 5.1-5.2 with `weights` over the three water
+  // stress components), the sample mean last.
+  const auto layer_pressures = [&](const std::array<double, 3>& weights) {
     const ParticleStresses s =
         measure_particle_stresses(sim, water, box_sample_volumes(sim, first).porosity());
     std::vector<double> sum(static_cast<std::size_t>(q.n_layers), 0.0), count(sum);
     double all = 0.0;
     for (std::size_t i = 0; i < sim.particles().size(); ++i) {
-      const double u = pressure_weights[0] * s.water[i][0] + pressure_weights[1] * s.water[i][1] +
-                       pressure_weights[2] * s.water[i][2];  // Eq. 5.1-5.2
+      const double u =
+          weights[0] * s.water[i][0] + weights[1] * s.water[i][1] + weights[2] * s.water[i][2];
       sum[static_cast<std::size_t>(layer_of(i))] += u;
       count[static_cast<std::size_t>(layer_of(i))] += 1.0;
       all += u;
     }
     for (std::size_t l = 0; l < sum.size(); ++l)
       sum[l] /= std::max(1.0, count[l]);
-    sum.push_back(all / static_cast<double>(sim.particles().size()));  // sample mean last
+    sum.push_back(all / static_cast<double>(sim.particles().size()));
     return sum;
   };
-  const std::vector<double> initial = layer_pressures();
+  // The sample means of the three water stress components u_(m)ii (Eq. 5.2).
+  const auto water_stress = [&]() {
+    std::array<double, 3> u{};
+    for (int a = 0; a < 3; ++a) {
+      std::array<double, 3> axis{};
+      axis[static_cast<std::size_t>(a)] = 1.0;
+      u[static_cast<std::size_t>(a)] = layer_pressures(axis).back();
+    }
+    return u;
+  };
+  const std::vector<double> initial = layer_pressures(pressure_weights);
   result.initial_pore_pressure = initial.back();
+  result.initial_water_stress = water_stress();
   result.initial_layer_pressure.assign(initial.begin(), initial.end() - 1);
   result.initial_pore_pressure_exact =
       result.skempton_b * (sim.walls()[first + 5].stress() - seated_stress);
@@ -394,7 +407,7 @@ OedometerResult run_oedometer(const OedometerParameters& q,
                             result.height;  // Eq. 4.65 with dsigma' = u_i
   report("undrained loading", 0.25);
   const auto layer_ratios = [&]() {
-    const std::vector<double> u = layer_pressures();
+    const std::vector<double> u = layer_pressures(pressure_weights);
     std::vector<double> r(static_cast<std::size_t>(q.n_layers));
     for (std::size_t l = 0; l < r.size(); ++l)
       r[l] = u[l] / result.initial_layer_pressure[l];
@@ -468,6 +481,7 @@ OedometerResult run_oedometer(const OedometerParameters& q,
     state.time = t_v * d * d / result.consolidation_coefficient;
     state.layer_target = terzaghi_targets(t_v);
     state.layer_pressure_ratio = layer_ratios();
+    state.water_stress = water_stress();
     for (std::size_t l = 0; l < state.layer_target.size(); ++l)
       result.pressure_error = std::max(
           result.pressure_error, std::abs(state.layer_pressure_ratio[l] - state.layer_target[l]));

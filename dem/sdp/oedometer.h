@@ -25,6 +25,7 @@
 // The irregular packing (4.3.3.2, Tables 4.6-4.7) transmits force along every axis, and its pore
 // pressure is the mean of Eq. 5.1, on which the water stiffness is then calibrated.
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -86,6 +87,8 @@ struct OedometerState {
   std::vector<double> layer_target;          ///< Eq. 4.63 layer mean, bottom layer first
   /// Darcy grid: the grid's layer mean pressure / u_layer(0), the DEM's target (else empty).
   std::vector<double> layer_grid;
+  /// Sample means of the water stress components u_(m)xx, yy, zz (Eq. 5.2), Pa.
+  std::array<double, 3> water_stress{};
   double settlement = 0.0;        ///< m, top wall since dissipation began
   double settlement_exact = 0.0;  ///< m, Eq. 4.65-4.67
   long steps = 0;
@@ -113,7 +116,8 @@ struct OedometerResult {
   double final_settlement = 0.0;             ///< m_v u_i H (m), Eq. 4.65
   double calibrated_modulus = 0.0;           ///< E_w (Pa)
   std::vector<OedometerState> states;
-  std::vector<double> initial_layer_pressure;  ///< u_layer(0) after undrained loading (Pa)
+  std::vector<double> initial_layer_pressure;    ///< u_layer(0) after undrained loading (Pa)
+  std::array<double, 3> initial_water_stress{};  ///< u_(m)xx, yy, zz after undrained loading (Pa)
   /// Largest |u_layer/u_layer(0) - target| over layers and times (each layer's pressure over its
   /// own initial pressure, as the thesis's Fig. 4.28 and 4.33), and |s - s_exact| / final
   /// settlement.

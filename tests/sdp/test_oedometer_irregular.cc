@@ -43,7 +43,8 @@ void print(const OedometerResult& r) {
                 s.time_factor, s.settlement * 1e6, s.settlement_exact * 1e6, s.iterations);
     for (std::size_t l = 0; l < s.layer_target.size(); ++l)
       std::printf(" %.3f/%.3f", s.layer_pressure_ratio[l], s.layer_target[l]);
-    std::printf("\n");
+    std::printf("  water stress xx yy zz %.0f %.0f %.0f Pa\n", s.water_stress[0], s.water_stress[1],
+                s.water_stress[2]);
   }
 }
 
