@@ -188,6 +188,11 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
   res["particles"] = r.n_particles;
   res["converged"] = r.converged;
   res["seated_porosity"] = r.seated_porosity;
+  if (q.packing == "irregular") {
+    res["expansion_porosity"] = r.expansion_porosity;
+    res["expansion_wall_stress_Pa"] = r.expansion_stress;
+    res["target_porosity_reached"] = r.porosity_message.empty();
+  }
   if (!r.porosity_message.empty())
     context.log(r.porosity_message);
   res["volume_compressibility_per_Pa"] = r.volume_compressibility;
