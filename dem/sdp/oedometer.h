@@ -22,8 +22,11 @@
 // In a simple cubic lattice under one-dimensional compression only the vertical contacts carry
 // force, so the pore pressure is read as the vertical water stress u_(m)zz (Eq. 5.2 along z); the
 // mean of Eq. 5.1 would be a third of it. The water stiffness is calibrated on that component.
-// The irregular packing (4.3.3.2, Tables 4.6-4.7) transmits force along every axis, and its pore
-// pressure is the mean of Eq. 5.1, on which the water stiffness is then calibrated.
+// The irregular packing (4.3.3.2, Tables 4.6-4.7: equal spheres grown by radius expansion in
+// the box to a target porosity, then seated) transmits force along every axis, and its pore
+// pressure is the mean of Eq. 5.1 (Eq. 4.26), on which the water stiffness is then calibrated.
+// Its porosity is measured by Eq. 4.68-4.74; a seated porosity away from the target is
+// reported, not forced.
 
 #include <array>
 #include <functional>
