@@ -201,6 +201,8 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
   res["initial_pore_pressure_B_dsigma_Pa"] = r.initial_pore_pressure_exact;
   res["consolidation_coefficient_m2_per_s"] = r.consolidation_coefficient;
   res["final_settlement_m"] = r.final_settlement;
+  res["drained_increment_settlement_m"] = r.drained_settlement;
+  res["undrained_settlement_m"] = r.undrained_settlement;
   res["max_layer_pressure_error"] = r.pressure_error;
   res["max_settlement_error"] = r.settlement_error;
   if (grid)

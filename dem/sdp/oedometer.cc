@@ -339,6 +339,8 @@ OedometerResult run_oedometer(const OedometerParameters& q,
   // Drained increment: m_v (Eq. 4.60) and the water stiffness from the void change (Eq. 4.61).
   result.converged = load_through_top(sim, first, loaded, q).converged && result.converged;
   const SampleVolumes drained = box_sample_volumes(sim, first);
+  result.drained_settlement =
+      seated_state.walls()[first + 5].point.z - sim.walls()[first + 5].point.z;
   result.volume_compressibility = (seated.total - drained.total) / seated.total /
                                   (sim.walls()[first + 5].stress() - seated_stress);
   result.skempton_b =
@@ -355,6 +357,7 @@ OedometerResult run_oedometer(const OedometerParameters& q,
   result.converged = load_through_top(sim, first, loaded, q).converged && result.converged;
   const double z_bottom = sim.walls()[first + 4].point.z;
   const double z_top0 = sim.walls()[first + 5].point.z;
+  result.undrained_settlement = seated_state.walls()[first + 5].point.z - z_top0;
   result.height = z_top0 - z_bottom;
   // Each particle keeps the drainage layer its centre is in after the undrained load (Fig. 4.26,
   // 4.32): by stable id, since the engine renumbers particles spatially.

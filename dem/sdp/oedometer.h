@@ -111,6 +111,8 @@ struct OedometerResult {
   /// was reached.
   std::string porosity_message;
   double height = 0.0;                       ///< m, at the start of dissipation (drainage path)
+  double undrained_settlement = 0.0;         ///< m, top wall during the undrained load
+  double drained_settlement = 0.0;           ///< m, top wall during the drained increment
   double volume_compressibility = 0.0;       ///< m_v (1/Pa), Eq. 4.60, drained increment
   double skempton_b = 0.0;                   ///< 1 / (1 + n0 C_w / m_v)
   double initial_pore_pressure = 0.0;        ///< u_i of the DEM after undrained loading (Pa)

@@ -38,6 +38,8 @@ void print(const OedometerResult& r) {
       r.n_particles, r.expansion_porosity, r.expansion_stress, r.seated_porosity,
       r.volume_compressibility * 1e6, r.skempton_b, r.initial_pore_pressure,
       r.initial_pore_pressure_exact);
+  std::printf("settlement of the drained increment %.1f um, of the undrained load %.2f um\n",
+              r.drained_settlement * 1e6, r.undrained_settlement * 1e6);
   for (const OedometerState& s : r.states) {
     std::printf("  T_v %.3f: settlement %.1f / %.1f um, %d equilibria, layers DEM/Eq. 4.63:",
                 s.time_factor, s.settlement * 1e6, s.settlement_exact * 1e6, s.iterations);
