@@ -148,7 +148,10 @@ void OedometerParameters::declare_parameters(ParameterSchema& s) {
                  "the target porosity before the run reports the target as not reached.");
   s.declare_real("preparation friction", 0.0, 0.0, 10.0, "1",
                  "Irregular packing: particle friction while the spheres are grown by radius "
-                 "expansion; the seating and the test use `friction`.");
+                 "expansion (see `seating friction`).");
+  s.declare_real("seating friction", 0.5, 0.0, 10.0, "1",
+                 "Irregular packing: particle friction while the grown sample is seated; the "
+                 "test then uses `friction`.");
   s.declare_integer("seed", 1, 0, 2147483647, "Irregular packing: seed of the placement.");
   s.declare_integer("spheres along x", 25, 1, 100000, "Simple cubic lattice: spheres along x.");
   s.declare_integer("spheres along y", 25, 1, 100000, "Simple cubic lattice: spheres along y.");
@@ -219,6 +222,7 @@ void OedometerParameters::parse_parameters(const ParameterValues& given) {
   target_porosity = v.get_real("target porosity");
   porosity_tolerance = v.get_real("porosity tolerance");
   preparation_friction = v.get_real("preparation friction");
+  seating_friction = v.get_real("seating friction");
   seed = v.get_integer("seed");
   nx = static_cast<int>(v.get_integer("spheres along x"));
   ny = static_cast<int>(v.get_integer("spheres along y"));
@@ -282,10 +286,10 @@ OedometerResult run_oedometer(const OedometerParameters& q,
   sim.contact().contact_modulus = q.particle_stiffness / (4.0 * q.radius);  // Eq. 4.31
   const bool irregular = q.packing == "irregular";
   // The irregular sample grows with the preparation friction (pack_by_radius_expansion sets it
-  // and restores this one) and is seated with the test friction: frictionless, the grown
-  // sample would rearrange while its walls settle to the seating stress and loosen (0.44
-  // instead of 0.39 in a 21 x 21 x 15 mm box); with friction it keeps the porosity it grew to.
-  sim.contact().friction = q.friction;
+  // and restores the one set here) and is seated with the seating friction; the test runs with
+  // `friction`. The grown sample is jammed far above the seating stress, so it swells while its
+  // walls settle to the seating stress (0.39 -> 0.44 in a 21 x 21 x 15 mm box, either way).
+  sim.contact().friction = irregular ? q.seating_friction : q.friction;
   OedometerResult result;
   std::size_t first = 0;
   if (irregular) {
@@ -318,6 +322,7 @@ OedometerResult run_oedometer(const OedometerParameters& q,
       irregular ? std::max(0.01, q.unbalanced_force_tolerance) : q.unbalanced_force_tolerance,
       q.max_steps);
   result.converged = seat.converged;
+  sim.contact().friction = q.friction;
   for (std::size_t k = 0; k < 6; ++k) {
     sim.walls()[first + k].servo = false;
     sim.walls()[first + k].velocity = Vec3{};

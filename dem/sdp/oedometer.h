@@ -48,7 +48,8 @@ struct OedometerParameters {
   double box_height = 0.015;          ///< irregular: z of the box (m), Table 4.6
   double target_porosity = 0.389;     ///< irregular: of the radius expansion (Table 4.6)
   double porosity_tolerance = 0.01;   ///< irregular: seated porosity against the target
-  double preparation_friction = 0.0;  ///< irregular: while the spheres grow and are seated
+  double preparation_friction = 0.0;  ///< irregular: while the spheres grow
+  double seating_friction = 0.5;      ///< irregular: while the grown sample is seated
   long seed = 1;                      ///< irregular: seed of the placement
   int nx = 25, ny = 25;               ///< spheres across (Table 4.4: 75 mm / 3 mm)
   int n_layers = 5;                   ///< drainage layers (Fig. 4.26)
