@@ -57,7 +57,8 @@ TEST(Oedometer, IrregularPackingLayerPressuresFollowTerzaghi) {
   // layer over its own initial pressure, Fig. 4.33). From T_v = 0.3 on, where the iteration of
   // Eq. 4.48-4.49 meets its 0.5 % in every layer; before that it does not (see the README), so
   // the early times are not run here. The settlement is not asserted: it misses Eq. 4.65-4.67
-  // by about 50 % (IrregularSettlementFollowsTerzaghi, disabled, and the README).
+  // by about 50 %, because half of the drained settlement already happens while the load goes
+  // on undrained (IrregularSettlementFollowsTerzaghi, disabled, and the README).
   const OedometerResult r = run_oedometer(small_irregular_sample());
   print(r);
   ASSERT_TRUE(r.converged);
@@ -71,8 +72,8 @@ TEST(Oedometer, IrregularPackingLayerPressuresFollowTerzaghi) {
 }
 
 TEST(Oedometer, DISABLED_IrregularSettlementFollowsTerzaghi) {
-  // The target, 10 % of the final settlement m_v u_i H at every time; not met (about
-  // 50 % low at T_v = 1.5 with m_v from the drained increment).
+  // The target, 10 % of the final settlement m_v u_i H at every time; not met (0.48 of
+  // it at T_v = 1.5: 88 of the drained increment's 178 um settle during the undrained load).
   const OedometerResult r = run_oedometer(small_irregular_sample());
   print(r);
   EXPECT_LT(r.settlement_error, 0.10);
