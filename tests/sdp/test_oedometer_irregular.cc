@@ -72,7 +72,7 @@ TEST(Oedometer, IrregularPackingLayerPressuresFollowTerzaghi) {
 }
 
 TEST(Oedometer, DISABLED_IrregularSettlementFollowsTerzaghi) {
-  // The target, 10 % of the final settlement m_v u_i H at every time; not met (0.48 of
+  // The target, 10 % of the final settlement m_v u_i H at every time; not met (0.47 of
   // it at T_v = 1.5: 88 of the drained increment's 178 um settle during the undrained load).
   const OedometerResult r = run_oedometer(small_irregular_sample());
   print(r);
