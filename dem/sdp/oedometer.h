@@ -22,7 +22,13 @@
 // In a simple cubic lattice under one-dimensional compression only the vertical contacts carry
 // force, so the pore pressure is read as the vertical water stress u_(m)zz (Eq. 5.2 along z); the
 // mean of Eq. 5.1 would be a third of it. The water stiffness is calibrated on that component.
+// The irregular packing (4.3.3.2, Tables 4.6-4.7: equal spheres grown by radius expansion in
+// the box to a target porosity, then seated) transmits force along every axis, and its pore
+// pressure is the mean of Eq. 5.1 (Eq. 4.26), on which the water stiffness is then calibrated.
+// Its porosity is measured by Eq. 4.68-4.74; a seated porosity away from the target is
+// reported, not forced.
 
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -35,9 +41,19 @@ struct OedometerParameters {
   static void declare_parameters(ParameterSchema& schema);
   void parse_parameters(const ParameterValues& values);
 
-  int nx = 25, ny = 25;       ///< spheres across (Table 4.4: 75 mm / 3 mm)
-  int n_layers = 5;           ///< drainage layers (Fig. 4.26)
-  int spheres_per_layer = 1;  ///< spheres in the height of one layer (Table 4.4: 1)
+  /// "simple cubic" (the loose packing, Tables 4.4-4.5) or "irregular" (random spheres
+  /// compacted by servo walls, the dense packing of Tables 4.6-4.7).
+  std::string packing = "simple cubic";
+  double box_length = 0.075;          ///< irregular: x and y of the box (m), Table 4.6
+  double box_height = 0.015;          ///< irregular: z of the box (m), Table 4.6
+  double target_porosity = 0.389;     ///< irregular: of the radius expansion (Table 4.6)
+  double porosity_tolerance = 0.01;   ///< irregular: seated porosity against the target
+  double preparation_friction = 0.0;  ///< irregular: while the spheres grow
+  double seating_friction = 0.5;      ///< irregular: while the grown sample is seated
+  long seed = 1;                      ///< irregular: seed of the placement
+  int nx = 25, ny = 25;               ///< spheres across (Table 4.4: 75 mm / 3 mm)
+  int n_layers = 5;                   ///< drainage layers (Fig. 4.26)
+  int spheres_per_layer = 1;          ///< spheres in the height of one layer (Table 4.4: 1)
   double radius = 1.5e-3;
   double density = 2650.0;
   double particle_stiffness = 1.4e5;  ///< N/m, Table 4.4
@@ -75,6 +91,8 @@ struct OedometerState {
   std::vector<double> layer_target;          ///< Eq. 4.63 layer mean, bottom layer first
   /// Darcy grid: the grid's layer mean pressure / u_layer(0), the DEM's target (else empty).
   std::vector<double> layer_grid;
+  /// Sample means of the water stress components u_(m)xx, yy, zz (Eq. 5.2), Pa.
+  std::array<double, 3> water_stress{};
   double settlement = 0.0;        ///< m, top wall since dissipation began
   double settlement_exact = 0.0;  ///< m, Eq. 4.65-4.67
   long steps = 0;
@@ -87,8 +105,15 @@ struct OedometerState {
 
 struct OedometerResult {
   std::size_t n_particles = 0;
-  double seated_porosity = 0.0;
+  double expansion_porosity = 0.0;  ///< irregular: after the radius expansion, each point once
+  double expansion_stress = 0.0;    ///< irregular: mean wall stress after the expansion (Pa)
+  double seated_porosity = 0.0;     ///< Eq. 4.68-4.74
+  /// Irregular: empty when the seated porosity is within the tolerance of the target, else what
+  /// was reached.
+  std::string porosity_message;
   double height = 0.0;                       ///< m, at the start of dissipation (drainage path)
+  double undrained_settlement = 0.0;         ///< m, top wall during the undrained load
+  double drained_settlement = 0.0;           ///< m, top wall during the drained increment
   double volume_compressibility = 0.0;       ///< m_v (1/Pa), Eq. 4.60, drained increment
   double skempton_b = 0.0;                   ///< 1 / (1 + n0 C_w / m_v)
   double initial_pore_pressure = 0.0;        ///< u_i of the DEM after undrained loading (Pa)
@@ -97,7 +122,8 @@ struct OedometerResult {
   double final_settlement = 0.0;             ///< m_v u_i H (m), Eq. 4.65
   double calibrated_modulus = 0.0;           ///< E_w (Pa)
   std::vector<OedometerState> states;
-  std::vector<double> initial_layer_pressure;  ///< u_layer(0) after undrained loading (Pa)
+  std::vector<double> initial_layer_pressure;    ///< u_layer(0) after undrained loading (Pa)
+  std::array<double, 3> initial_water_stress{};  ///< u_(m)xx, yy, zz after undrained loading (Pa)
   /// Largest |u_layer/u_layer(0) - target| over layers and times (each layer's pressure over its
   /// own initial pressure, as the thesis's Fig. 4.28 and 4.33), and |s - s_exact| / final
   /// settlement.
