@@ -106,6 +106,19 @@ inline BondFailure parallel_bond_failure(const BondProperties& b, const BondStat
   return parallel_bond_failure(b, s);
 }
 
+/// What a bond applies to its two particles, from its state: the force on i (j receives its
+/// negative) and the torques on i and on j, with a_i and a_j the distances of their centres
+/// from the contact plane along the unit normal n (from i to j).
+struct BondLoad {
+  Vec3 force_i, torque_i, torque_j;
+};
+inline BondLoad parallel_bond_load(const BondState& s, const Vec3& n, double a_i, double a_j) {
+  const Vec3 f = s.fs - s.fn * n;
+  const Vec3 nxf = cross(n, f);
+  const Vec3 m = s.ms + s.mn * n;  // moment on i
+  return {f, a_i * nxf + m, a_j * nxf - m};
+}
+
 /// Elastic energy stored in a bond (J): F_n^2 / (2 kn A) + |F_s|^2 / (2 ks A) + M_n^2 / (2 ks J)
 /// + |M_s|^2 / (2 kn I).
 inline double parallel_bond_strain_energy(const BondProperties& b, const BondState& s) {

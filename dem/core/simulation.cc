@@ -547,12 +547,10 @@ void Simulation::pair_force_loop() {
                 bond_broken[bond] = 1;
                 failures.emplace_back(bond, mode);
               } else {
-                const Vec3 f = st.fs - st.fn * nrm;  // on i
-                const Vec3 nxf = cross(nrm, f);
-                const Vec3 m = st.ms + st.mn * nrm;  // moment on i
-                fi += f;
-                ti += ai * nxf + m;
-                sink.add(j, -f, aj * nxf - m);
+                const BondLoad load = parallel_bond_load(st, nrm, ai, aj);
+                fi += load.force_i;
+                ti += load.torque_i;
+                sink.add(j, -load.force_i, load.torque_j);
                 if constexpr (kEnergy)
                   local.strain += parallel_bond_strain_energy(pr, st);
               }
@@ -666,11 +664,9 @@ void Simulation::compute_bond_forces() {
         failures.emplace_back(b, mode);
         continue;
       }
-      const Vec3 f = s.fs - s.fn * nrm;  // on i
-      const Vec3 nxf = cross(nrm, f);
-      const Vec3 m = s.ms + s.mn * nrm;  // moment on i
-      sink.add(i, f, ai * nxf + m);
-      sink.add(j, -f, aj * nxf - m);
+      const BondLoad load = parallel_bond_load(s, nrm, ai, aj);
+      sink.add(i, load.force_i, load.torque_i);
+      sink.add(j, -load.force_i, load.torque_j);
       if constexpr (kEnergy)
         strain += parallel_bond_strain_energy(pr, s);
     }

@@ -395,13 +395,9 @@ OedometerResult run_oedometer(const OedometerParameters& q,
   };
   // The sample means of the three water stress components u_(m)ii (Eq. 5.2).
   const auto water_stress = [&]() {
-    std::array<double, 3> u{};
-    for (int a = 0; a < 3; ++a) {
-      std::array<double, 3> axis{};
-      axis[static_cast<std::size_t>(a)] = 1.0;
-      u[static_cast<std::size_t>(a)] = layer_pressures(axis).back();
-    }
-    return u;
+    return average_stresses(
+               measure_particle_stresses(sim, water, box_sample_volumes(sim, first).porosity()))
+        .water_stress;
   };
   const std::vector<double> initial = layer_pressures(pressure_weights);
   result.initial_pore_pressure = initial.back();
