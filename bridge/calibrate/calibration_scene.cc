@@ -152,6 +152,21 @@ std::string test_name(double confinement) {
   return b;
 }
 
+/// Grains that touch neither another grain nor a wall: they carry no load, and no bond is
+/// installed on them.
+std::size_t count_rattlers(const dem::Simulation& sim) {
+  std::vector<char> touched(sim.particles().size(), 0);
+  sim.for_each_contact([&](std::size_t i, std::size_t j, const dem::Vec3&, const dem::Vec3&) {
+    touched[i] = touched[j] = 1;
+  });
+  sim.for_each_wall_contact(
+      [&](std::size_t i, const dem::Vec3&, const dem::Vec3&) { touched[i] = 1; });
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < touched.size(); ++i)
+    n += touched[i] == 0 && !sim.particles().is_removed(i) ? 1 : 0;
+  return n;
+}
+
 void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
   const CalibrationScene scene = read_calibration(prm);
   dem::Simulation sample;
@@ -183,6 +198,9 @@ void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
               dem::format_number(porosity) + ", contacts per grain " +
               dem::format_number(2.0 * static_cast<double>(sample.statistics().n_contacts) /
                                  static_cast<double>(packed.n_particles)));
+  const std::size_t n_rattlers = count_rattlers(sample);
+  context.log("grains without a contact (rattlers, which no bond can reach): " +
+              std::to_string(n_rattlers) + " of " + std::to_string(packed.n_particles));
   const std::size_t n_bonds = scene.material.bond_sample(sample);
   context.log("bonds: " + std::to_string(n_bonds) + " of " +
               std::to_string(sample.statistics().n_contacts) + " contacts; time step " +
@@ -197,6 +215,7 @@ void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
                     {"message", packed.message},
                     {"porosity_after_consolidation", porosity},
                     {"consolidation_converged", consolidated.converged},
+                    {"rattlers", n_rattlers},
                     {"bonds", n_bonds},
                     {"time_step_s", sample.time_step()}};
 
