@@ -134,4 +134,25 @@ std::vector<IterationReport> SpfCycle::run() {
   return reports;
 }
 
+void SpfCycle::save_checkpoint(dem::SectionWriter& out) const {
+  out.write_integers("counters", {iteration_, initialised_ ? 1 : 0});
+  out.write_reals("previous porosity", previous_porosity_);
+  update_.save_checkpoint(*out.subsection(update_.checkpoint_section()));
+  seepage_.save_checkpoint(*out.subsection(seepage_.checkpoint_section()));
+}
+
+void SpfCycle::load_checkpoint(const dem::SectionReader& in) {
+  const auto counters = in.read_integers("counters", 2);
+  iteration_ = static_cast<int>(counters[0]);
+  initialised_ = counters[1] != 0;
+  previous_porosity_ = in.read_reals("previous porosity");
+  if (initialised_ && previous_porosity_.size() != flow_.grid().n_blocks())
+    throw dem::CheckpointError(in.where() + "/previous porosity holds " +
+                               std::to_string(previous_porosity_.size()) + " values where " +
+                               std::to_string(flow_.grid().n_blocks()) +
+                               " (one per flow block) were expected");
+  update_.load_checkpoint(*in.subsection(update_.checkpoint_section()));
+  seepage_.load_checkpoint(*in.subsection(seepage_.checkpoint_section()));
+}
+
 }  // namespace sandbridge::spf

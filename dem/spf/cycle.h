@@ -12,6 +12,7 @@
 #include <memory>
 #include <vector>
 
+#include "dem/core/checkpointable.h"
 #include "dem/core/parameters.h"
 #include "dem/core/simulation.h"
 #include "dem/spf/darcy_flow.h"
@@ -43,7 +44,7 @@ struct IterationReport {
   bool converged = false;
 };
 
-class SpfCycle {
+class SpfCycle : public dem::Checkpointable {
  public:
   /// The simulation must be set up; the cycle registers its seepage coupling with it, so the
   /// cycle must outlive the simulation's stepping (the simulation keeps a pointer).
@@ -65,6 +66,15 @@ class SpfCycle {
 
   const PermeabilityUpdate& permeability() const { return update_; }
   const SeepageCoupling& seepage() const { return seepage_; }
+  int iterations() const { return iteration_; }
+
+  /// Section "spf_cycle": the iteration count, the porosities of the last iteration (for
+  /// d(phi)/dt), the permeability update and the seepage coupling as subsections. The flow and
+  /// the simulation are sections of their own. Restore it into a cycle built on the restored
+  /// flow grid; it then continues bit-identically.
+  std::string checkpoint_section() const override { return "spf_cycle"; }
+  void save_checkpoint(dem::SectionWriter& out) const override;
+  void load_checkpoint(const dem::SectionReader& in) override;
 
  private:
   dem::Simulation& sim_;

@@ -418,4 +418,70 @@ double DarcyFlow::porosity_source() const {
   return s;
 }
 
+void DarcyFlow::save_checkpoint(dem::SectionWriter& out) const {
+  out.write_integers("sizes", {static_cast<std::int64_t>(grid_.n_blocks()),
+                               static_cast<std::int64_t>(grid_.n_nodes())});
+  out.write_reals("permeability", k_);
+  out.write_reals("porosity", phi_);
+  out.write_reals("porosity rate", phi_rate_);
+  out.write_reals("skeleton compressibility", skeleton_);
+  out.write_reals("pressure", p_);
+  out.write_reals("previous pressure", p_old_);
+  out.write_reals("node outflow", node_out_);
+  out.write_reals("clock and boundaries",
+                  {time_, well_pressure_, bottom_pressure_, top_pressure_, outer_constant_,
+                   fluxes_.well, fluxes_.outer, fluxes_.bottom, fluxes_.top, storage_rate_});
+  out.write_integers("outer mode", {static_cast<std::int64_t>(outer_mode_)});
+  out.write_reals("outer field", outer_field_);
+  std::vector<double> schedule;
+  for (const auto& [t, p] : outer_schedule_)
+    schedule.insert(schedule.end(), {t, p});
+  out.write_reals("outer schedule", schedule);
+  out.write_integer("factorisations", n_factorisations_);
+}
+
+void DarcyFlow::load_checkpoint(const dem::SectionReader& in) {
+  const std::size_t nb = grid_.n_blocks(), nn = grid_.n_nodes();
+  const auto sizes = in.read_integers("sizes", 2);
+  if (sizes[0] != static_cast<std::int64_t>(nb) || sizes[1] != static_cast<std::int64_t>(nn))
+    throw dem::CheckpointError(
+        in.where() + ": the checkpoint's flow grid has " + std::to_string(sizes[0]) +
+        " blocks and " + std::to_string(sizes[1]) + " nodes, this case's grid " +
+        std::to_string(nb) + " blocks and " + std::to_string(nn) + " nodes (SPF/Flow grid)");
+  k_ = in.read_reals("permeability", nb);
+  phi_ = in.read_reals("porosity", nb);
+  phi_rate_ = in.read_reals("porosity rate", nb);
+  skeleton_ = in.read_reals("skeleton compressibility", nb);
+  p_ = in.read_reals("pressure", nn);
+  p_old_ = in.read_reals("previous pressure", nn);
+  node_out_ = in.read_reals("node outflow", nn);
+  const auto c = in.read_reals("clock and boundaries", 10);
+  time_ = c[0];
+  well_pressure_ = c[1];
+  bottom_pressure_ = c[2];
+  top_pressure_ = c[3];
+  outer_constant_ = c[4];
+  fluxes_ = {c[5], c[6], c[7], c[8]};
+  storage_rate_ = c[9];
+  const std::int64_t mode = in.read_integer("outer mode");
+  if (mode < 0 || mode > static_cast<std::int64_t>(OuterMode::schedule))
+    throw dem::CheckpointError(in.where() + "/outer mode " + std::to_string(mode) + " is unknown");
+  outer_mode_ = static_cast<OuterMode>(mode);
+  outer_field_ = in.read_reals("outer field");
+  if (outer_mode_ == OuterMode::field && outer_field_.size() != grid_.n_theta() * (grid_.n_z() + 1))
+    throw dem::CheckpointError(in.where() + "/outer field holds " +
+                               std::to_string(outer_field_.size()) +
+                               " values where n_theta (n_z + 1) were expected");
+  const auto schedule = in.read_reals("outer schedule");
+  if (schedule.size() % 2 != 0 || (outer_mode_ == OuterMode::schedule && schedule.empty()))
+    throw dem::CheckpointError(in.where() + "/outer schedule is not a list of (t, P) pairs");
+  outer_schedule_.clear();
+  for (std::size_t s = 0; s < schedule.size(); s += 2)
+    outer_schedule_.emplace_back(schedule[s], schedule[s + 1]);
+  n_factorisations_ = static_cast<int>(in.read_integer("factorisations"));
+  assembled_ = false;  // rebuilt from the restored fields at the next solve
+  factorised_ = false;
+  factor_inv_dt_ = -1.0;
+}
+
 }  // namespace sandbridge::spf

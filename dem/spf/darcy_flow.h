@@ -29,6 +29,7 @@
 #include <utility>
 #include <vector>
 
+#include "dem/core/checkpointable.h"
 #include "dem/core/parameters.h"
 #include "dem/spf/cylindrical_grid.h"
 
@@ -71,7 +72,7 @@ struct BoundaryFluxes {
   double total() const { return well + outer + bottom + top; }
 };
 
-class DarcyFlow {
+class DarcyFlow : public dem::Checkpointable {
  public:
   DarcyFlow(const GridParameters& grid, const FlowParameters& flow);
 
@@ -125,6 +126,15 @@ class DarcyFlow {
   double porosity_source() const;
   /// Number of factorisations so far (reuse is checked in tests).
   int n_factorisations() const { return n_factorisations_; }
+
+  /// Section "spf_flow": the block fields, the nodal pressures with those of the step before,
+  /// the boundary pressures and the clock, the fluxes of the last solve. The matrix is assembled
+  /// and factorised again at the next solve from the restored fields, which gives the same
+  /// factors, so a restored flow continues bit-identically. Throws dem::CheckpointError naming
+  /// both sizes when the checkpoint's grid is not this one.
+  std::string checkpoint_section() const override { return "spf_flow"; }
+  void save_checkpoint(dem::SectionWriter& out) const override;
+  void load_checkpoint(const dem::SectionReader& in) override;
 
  private:
   struct Edge {

@@ -138,4 +138,47 @@ void LoadingSchedule::end_step(double time, StepEnd how) {
   samples_.assign(1, {time, mass});
 }
 
+void LoadingSchedule::save_checkpoint(dem::SectionWriter& out) const {
+  out.write_integers(
+      "counters", {static_cast<std::int64_t>(p_.steps.size()), static_cast<std::int64_t>(index_)});
+  out.write_real("step start", start_);
+  std::vector<double> samples;
+  for (const Sample& s : samples_)
+    samples.insert(samples.end(), {s.time, s.mass});
+  out.write_reals("samples", samples);
+  std::vector<double> outcomes;
+  std::vector<std::int64_t> ended_by;
+  for (const StepOutcome& o : outcomes_) {
+    outcomes.insert(outcomes.end(), {o.start, o.end, o.produced_mass});
+    ended_by.push_back(o.ended_by == StepEnd::steady ? 0 : 1);
+  }
+  out.write_reals("outcomes", outcomes);
+  out.write_integers("ended by", ended_by);
+}
+
+void LoadingSchedule::load_checkpoint(const dem::SectionReader& in) {
+  const auto counters = in.read_integers("counters", 2);
+  if (counters[0] != static_cast<std::int64_t>(p_.steps.size()))
+    throw dem::CheckpointError(in.where() + ": the checkpoint's loading schedule has " +
+                               std::to_string(counters[0]) + " steps, this case's " +
+                               std::to_string(p_.steps.size()) + " (Loading schedule/steps)");
+  if (counters[1] < 0 || counters[1] > counters[0])
+    throw dem::CheckpointError(in.where() + ": current step " + std::to_string(counters[1]) +
+                               " is outside the schedule");
+  index_ = static_cast<std::size_t>(counters[1]);
+  start_ = in.read_real("step start");
+  const auto samples = in.read_reals("samples");
+  if (samples.empty() || samples.size() % 2 != 0)
+    throw dem::CheckpointError(in.where() + "/samples is not a list of (time, mass) pairs");
+  samples_.clear();
+  for (std::size_t k = 0; k < samples.size(); k += 2)
+    samples_.push_back({samples[k], samples[k + 1]});
+  const auto ended_by = in.read_integers("ended by", index_);
+  const auto outcomes = in.read_reals("outcomes", 3 * index_);
+  outcomes_.clear();
+  for (std::size_t k = 0; k < index_; ++k)
+    outcomes_.push_back({outcomes[3 * k], outcomes[3 * k + 1], outcomes[3 * k + 2],
+                         ended_by[k] == 0 ? StepEnd::steady : StepEnd::max_duration});
+}
+
 }  // namespace sandbridge::spf

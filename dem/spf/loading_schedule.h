@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/core/checkpointable.h"
 #include "dem/core/parameters.h"
 
 namespace sandbridge::spf {
@@ -46,7 +47,7 @@ struct StepOutcome {
   StepEnd ended_by = StepEnd::max_duration;
 };
 
-class LoadingSchedule {
+class LoadingSchedule : public dem::Checkpointable {
  public:
   /// Starts the first step at start_time, with produced_mass (kg) produced before it.
   explicit LoadingSchedule(const ScheduleParameters& parameters, double start_time = 0.0,
@@ -65,6 +66,13 @@ class LoadingSchedule {
   double windowed_rate() const;
 
   const std::vector<StepOutcome>& outcomes() const { return outcomes_; }
+
+  /// Section "loading_schedule": the current step, its start and produced-mass samples, and the
+  /// outcomes of the steps done. Throws dem::CheckpointError when the checkpoint's schedule has
+  /// another number of steps than this one.
+  std::string checkpoint_section() const override { return "loading_schedule"; }
+  void save_checkpoint(dem::SectionWriter& out) const override;
+  void load_checkpoint(const dem::SectionReader& in) override;
 
  private:
   struct Sample {

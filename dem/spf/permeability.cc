@@ -238,4 +238,67 @@ UpdateChange PermeabilityUpdate::update(const dem::ParticleSystem& ps) {
   return change;
 }
 
+namespace {
+
+std::vector<std::int64_t> as_integers(const std::vector<char>& flags) {
+  return {flags.begin(), flags.end()};
+}
+
+std::vector<char> as_flags(const std::vector<std::int64_t>& values) {
+  std::vector<char> flags(values.size());
+  for (std::size_t b = 0; b < values.size(); ++b)
+    flags[b] = values[b] != 0 ? 1 : 0;
+  return flags;
+}
+
+}  // namespace
+
+void PermeabilityUpdate::save_checkpoint(dem::SectionWriter& out) const {
+  std::vector<std::int64_t> counts;
+  std::vector<double> porosities;
+  for (const BlockSample& s : last_) {
+    counts.push_back(static_cast<std::int64_t>(s.n_particles));
+    porosities.push_back(s.porosity);
+  }
+  out.write_integer("blocks", static_cast<std::int64_t>(grid_.n_blocks()));
+  out.write_integers("last counts", counts);
+  out.write_reals("last porosities", porosities);
+  out.write_reals("initial permeability", k0_);
+  out.write_reals("initial porosity", phi0_);
+  out.write_reals("permeability", k_);
+  out.write_reals("porosity", n_);
+  out.write_reals("porosity at sanding onset", phi_full_);
+  out.write_reals("permeability at sanding onset", k_onset_);
+  out.write_reals("flow porosity at sanding onset", n_onset_);
+  out.write_integers("sanding", as_integers(sanding_));
+  out.write_integers("fully sanded", as_integers(full_));
+}
+
+void PermeabilityUpdate::load_checkpoint(const dem::SectionReader& in) {
+  const std::size_t nb = grid_.n_blocks();
+  const std::int64_t saved = in.read_integer("blocks");
+  if (saved != static_cast<std::int64_t>(nb))
+    throw dem::CheckpointError(in.where() + ": the checkpoint measures " + std::to_string(saved) +
+                               " blocks, this case's flow grid has " + std::to_string(nb));
+  // Before initialise() every field is empty; a checkpoint of that state restores it.
+  const auto counts = in.read_integers("last counts");
+  const std::size_t n = counts.size();
+  if (n != 0 && n != nb)
+    throw dem::CheckpointError(in.where() + "/last counts holds " + std::to_string(n) +
+                               " values where 0 or " + std::to_string(nb) + " were expected");
+  const auto porosities = in.read_reals("last porosities", n);
+  last_.resize(n);
+  for (std::size_t b = 0; b < n; ++b)
+    last_[b] = {static_cast<std::size_t>(counts[b]), porosities[b]};
+  k0_ = in.read_reals("initial permeability", n);
+  phi0_ = in.read_reals("initial porosity", n);
+  k_ = in.read_reals("permeability", n);
+  n_ = in.read_reals("porosity", n);
+  phi_full_ = in.read_reals("porosity at sanding onset", n);
+  k_onset_ = in.read_reals("permeability at sanding onset", n);
+  n_onset_ = in.read_reals("flow porosity at sanding onset", n);
+  sanding_ = as_flags(in.read_integers("sanding", n));
+  full_ = as_flags(in.read_integers("fully sanded", n));
+}
+
 }  // namespace sandbridge::spf

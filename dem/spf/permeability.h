@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "dem/core/checkpointable.h"
 #include "dem/core/parameters.h"
 #include "dem/core/particles.h"
 #include "dem/spf/cylindrical_grid.h"
@@ -77,7 +78,7 @@ struct UpdateChange {
   double max() const;
 };
 
-class PermeabilityUpdate {
+class PermeabilityUpdate : public dem::Checkpointable {
  public:
   PermeabilityUpdate(const PermeabilityParameters& p, const CylindricalGrid& grid);
 
@@ -93,6 +94,13 @@ class PermeabilityUpdate {
   const std::vector<BlockSample>& samples() const { return last_; }
   bool sanding(std::size_t b) const { return sanding_[b] != 0; }
   bool fully_sanded(std::size_t b) const { return full_[b] != 0; }
+
+  /// Section "permeability": the initial and current fields per block, the sanding onsets and
+  /// the last measurement (an update compares against it). The measurement spheres' inside
+  /// fractions follow from the grid and are not stored.
+  std::string checkpoint_section() const override { return "permeability"; }
+  void save_checkpoint(dem::SectionWriter& out) const override;
+  void load_checkpoint(const dem::SectionReader& in) override;
 
  private:
   PermeabilityParameters p_;

@@ -50,4 +50,24 @@ void SeepageCoupling::apply(dem::ParticleSystem& ps, double /*time*/, double /*d
   seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+void SeepageCoupling::save_checkpoint(dem::SectionWriter& out) const {
+  std::vector<double> applied;
+  applied.reserve(3 * applied_.size());
+  for (const dem::Vec3& f : applied_)
+    applied.insert(applied.end(), {f.x, f.y, f.z});
+  out.write_reals("applied by id", applied);
+  out.write_reals("total", {total_.x, total_.y, total_.z});
+}
+
+void SeepageCoupling::load_checkpoint(const dem::SectionReader& in) {
+  const auto applied = in.read_reals("applied by id");
+  if (applied.size() % 3 != 0)
+    throw dem::CheckpointError(in.where() + "/applied by id does not hold (x, y, z) triples");
+  applied_.resize(applied.size() / 3);
+  for (std::size_t k = 0; k < applied_.size(); ++k)
+    applied_[k] = {applied[3 * k], applied[3 * k + 1], applied[3 * k + 2]};
+  const auto total = in.read_reals("total", 3);
+  total_ = {total[0], total[1], total[2]};
+}
+
 }  // namespace sandbridge::spf

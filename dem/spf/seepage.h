@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/core/checkpointable.h"
 #include "dem/core/simulation.h"
 #include "dem/core/vec3.h"
 #include "dem/spf/cylindrical_grid.h"
@@ -33,7 +34,7 @@ dem::Vec3 seepage_force(const CylindricalGrid& grid, const std::vector<double>& 
 /// Applies the seepage force of the current flow pressure to every particle that is not removed,
 /// through the external-force arrays. It keeps its own contribution per particle id and replaces
 /// it at each call, so other couplings writing the same arrays are left intact.
-class SeepageCoupling : public dem::ForceCoupling {
+class SeepageCoupling : public dem::ForceCoupling, public dem::Checkpointable {
  public:
   explicit SeepageCoupling(const DarcyFlow& flow, SeepageMethod method = SeepageMethod::gradient)
       : flow_(flow), method_(method) {}
@@ -43,6 +44,12 @@ class SeepageCoupling : public dem::ForceCoupling {
   dem::Vec3 total_force() const { return total_; }
   /// Wall-clock time spent in apply() so far (s), for the timing split of a coupled step.
   double seconds() const { return seconds_; }
+
+  /// Section "seepage": the force applied to each particle id at the last call, which the next
+  /// call takes back out of the external-force arrays (saved with the particles), and its sum.
+  std::string checkpoint_section() const override { return "seepage"; }
+  void save_checkpoint(dem::SectionWriter& out) const override;
+  void load_checkpoint(const dem::SectionReader& in) override;
 
  private:
   const DarcyFlow& flow_;
