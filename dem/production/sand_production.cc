@@ -197,4 +197,68 @@ double SandProduction::rate_since(double t0, double now) const {
   return mass / (now - t0);
 }
 
+// Records of fixed width as one flat array each: reals and integers per grain, cluster and
+// history sample.
+void SandProduction::save_checkpoint(SectionWriter& out) const {
+  out.write_real("cumulative mass", cumulative_mass_);
+  std::vector<double> grain_reals;
+  std::vector<std::int64_t> grain_integers;
+  for (const ProducedGrain& g : grains_) {
+    grain_reals.insert(grain_reals.end(),
+                       {g.time, g.mass, g.radius, g.position.x, g.position.y, g.position.z});
+    grain_integers.insert(grain_integers.end(), {g.id, g.cluster});
+  }
+  out.write_reals("grains", grain_reals);
+  out.write_integers("grain ids and clusters", grain_integers);
+  std::vector<double> cluster_reals;
+  std::vector<std::int64_t> cluster_grains;
+  for (const ProducedCluster& c : clusters_) {
+    cluster_reals.insert(cluster_reals.end(), {c.time, c.mass});
+    cluster_grains.push_back(c.grains);
+  }
+  out.write_reals("clusters", cluster_reals);
+  out.write_integers("cluster grains", cluster_grains);
+  std::vector<double> history_reals;
+  std::vector<std::int64_t> history_grains;
+  for (const ProductionSample& h : history_) {
+    history_reals.insert(history_reals.end(), {h.time, h.cumulative_mass});
+    history_grains.push_back(static_cast<std::int64_t>(h.cumulative_grains));
+  }
+  out.write_reals("history", history_reals);
+  out.write_integers("history grains", history_grains);
+}
+
+void SandProduction::load_checkpoint(const SectionReader& in) {
+  cumulative_mass_ = in.read_real("cumulative mass");
+  const auto grain_integers = in.read_integers("grain ids and clusters");
+  if (grain_integers.size() % 2 != 0)
+    throw CheckpointError(in.where() + "/grain ids and clusters does not hold pairs");
+  const std::size_t n_grains = grain_integers.size() / 2;
+  const auto grain_reals = in.read_reals("grains", 6 * n_grains);
+  const auto cluster_grains = in.read_integers("cluster grains");
+  const std::size_t n_clusters = cluster_grains.size();
+  const auto cluster_reals = in.read_reals("clusters", 2 * n_clusters);
+  const auto history_grains = in.read_integers("history grains");
+  const auto history_reals = in.read_reals("history", 2 * history_grains.size());
+  grains_.clear();
+  for (std::size_t k = 0; k < n_grains; ++k) {
+    const double* r = &grain_reals[6 * k];
+    const auto cluster = static_cast<std::uint32_t>(grain_integers[2 * k + 1]);
+    if (cluster >= n_clusters)
+      throw CheckpointError(in.where() + ": produced grain " + std::to_string(k) +
+                            " belongs to cluster " + std::to_string(cluster) + " of " +
+                            std::to_string(n_clusters));
+    grains_.push_back({r[0], static_cast<std::uint32_t>(grain_integers[2 * k]), r[1], r[2],
+                       Vec3{r[3], r[4], r[5]}, cluster});
+  }
+  clusters_.clear();
+  for (std::size_t k = 0; k < n_clusters; ++k)
+    clusters_.push_back({cluster_reals[2 * k], static_cast<std::uint32_t>(cluster_grains[k]),
+                         cluster_reals[2 * k + 1]});
+  history_.clear();
+  for (std::size_t k = 0; k < history_grains.size(); ++k)
+    history_.push_back({history_reals[2 * k], history_reals[2 * k + 1],
+                        static_cast<std::size_t>(history_grains[k])});
+}
+
 }  // namespace sandbridge::dem

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "dem/core/checkpointable.h"
 #include "dem/core/parameters.h"
 #include "dem/core/simulation.h"
 #include "dem/core/vec3.h"
@@ -71,7 +72,7 @@ struct ProductionSample {
   std::size_t cumulative_grains = 0;
 };
 
-class SandProduction {
+class SandProduction : public Checkpointable {
  public:
   explicit SandProduction(const ProductionParameters& parameters);
 
@@ -91,6 +92,12 @@ class SandProduction {
   /// One sample per check that produced something, and one at the first check.
   const std::vector<ProductionSample>& history() const { return history_; }
   const ProductionParameters& parameters() const { return p_; }
+
+  /// Section "sand_production": the cumulative mass and every produced grain, cluster and
+  /// history sample, so that a restored run reports the whole production record.
+  std::string checkpoint_section() const override { return "sand_production"; }
+  void save_checkpoint(SectionWriter& out) const override;
+  void load_checkpoint(const SectionReader& in) override;
 
  private:
   ProductionParameters p_;
