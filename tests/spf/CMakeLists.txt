@@ -4,3 +4,8 @@ foreach(name darcy seepage permeability cycle schedule)
   target_link_libraries(test_spf_${name} PRIVATE sandbridge_spf GTest::gtest_main sandbridge_warnings)
   gtest_discover_tests(test_spf_${name} PROPERTIES LABELS spf)
 endforeach()
+
+# Checkpoint sections of the SPF modules and the sand production (restart round trips).
+add_executable(test_spf_checkpoint test_spf_checkpoint.cc)
+target_link_libraries(test_spf_checkpoint PRIVATE sandbridge_spf GTest::gtest_main sandbridge_warnings)
+gtest_discover_tests(test_spf_checkpoint PROPERTIES LABELS spf)
