@@ -1,0 +1,278 @@
+// `sandbridge run --resume` on the spf-sanding scene. A cut-down thick-walled cylinder (about 900
+// grains, six coupling iterations of 500 DEM steps, grains produced into the well) runs once
+// without checkpoints; the same case with a checkpoint every two iterations is killed with
+// SIGKILL just after its dry-state checkpoint, resumed, killed again after a checkpoint inside the
+// coupling, and resumed to the end. Its results must equal those of the uninterrupted run bit for
+// bit (same thread count): produced sand, particles left, the iteration table but for its
+// wall-clock columns, the stress and pressure profile, the production record and the final
+// particle positions. And the refusals: a checkpoint whose scene section is another scene's, or
+// of a case with another layout, is refused with the mismatch named.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "bridge/run/checkpointer.h"
+#include "cli_runner.h"
+#include "dem/io/checkpoint_file.h"
+#include "dem/io/particle_snapshot.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using sandbridge::testing::run_cli;
+using sandbridge::testing::slurp;
+using Result = sandbridge::testing::CliResult;
+
+constexpr long kStepsPerIteration = 500;
+constexpr int kIterations = 6;
+constexpr long kCheckpointSteps = 2 * kStepsPerIteration;  // every two coupling iterations
+
+// twc-risnes-small cut down to seconds: coarser grains (0.8-1.3 mm, ~900), capped equilibria,
+// 2 MPa far field and 0.5 MPa fluid pressure, six iterations that never count as converged.
+std::vector<std::string> case_arguments(bool checkpoints) {
+  std::vector<std::string> args = {
+      "run", std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/twc-risnes/twc-risnes-small.prm",
+      "--quiet"};
+  std::vector<std::string> sets = {
+      "Packing/radius min=0.0008",
+      "Packing/max equilibrium steps=5000",
+      "Sanding test/max equilibrium steps=3000",
+      "Sanding test/Sigma H=2e6",
+      "Sanding test/Sigma h=2e6",
+      "Sanding test/axial stress=2e6",
+      "SPF/Darcy flow/outer pressure=0.5e6",
+      "SPF/Coupling cycle/DEM steps per iteration=" + std::to_string(kStepsPerIteration),
+      "SPF/Coupling cycle/maximum iterations=" + std::to_string(kIterations),
+      "SPF/Coupling cycle/tolerance=1e-9"};
+  if (checkpoints)
+    sets.push_back("Checkpoint/interval steps=" + std::to_string(kCheckpointSteps));
+  for (const auto& s : sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  return args;
+}
+
+std::string shell_words(const std::vector<std::string>& args) {
+  std::string line;
+  for (const auto& a : args)
+    line += (line.empty() ? "'" : " '") + a + "'";
+  return line;
+}
+
+// Starts sandbridge without a shell so that the test holds its process id.
+pid_t start_cli(const std::vector<std::string>& arguments) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(SANDBRIDGE_EXECUTABLE));
+    for (const auto& a : arguments)
+      argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(SANDBRIDGE_EXECUTABLE, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Step of the newest complete checkpoint in run_dir (from its name), -1 when there is none.
+long newest_step(const fs::path& run_dir) {
+  const fs::path file = sandbridge::bridge::newest_checkpoint(run_dir);
+  if (file.empty())
+    return -1;
+  return std::stol(file.filename().string().substr(std::strlen("checkpoint_"), 12));
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Starts `arguments`, waits until the run has a checkpoint past `after_step`, kills it with
+// SIGKILL and returns the newest checkpoint's step then.
+long kill_after_checkpoint(const std::vector<std::string>& arguments, const fs::path& dir,
+                           long after_step) {
+  const pid_t pid = start_cli(arguments);
+  EXPECT_GT(pid, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (newest_step(dir) <= after_step && seconds_since(t0) < 60.0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  int status = 0;
+  EXPECT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the run ended before it could be killed";
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  return newest_step(dir);
+}
+
+// Summary results without the wall-clock timings, which no two runs share.
+nlohmann::json numbers_of(const fs::path& run) {
+  nlohmann::json r = nlohmann::json::parse(slurp(run / "summary.json"))["results"];
+  for (const char* timing : {"flow_seconds", "dem_seconds", "flow_solve_fraction"})
+    r["flow"].erase(timing);
+  return r;
+}
+
+// spf_iterations.csv without its wall-clock columns (flow solve, DEM steps, update [s]).
+std::string iteration_numbers(const fs::path& run) {
+  std::istringstream in(slurp(run / "spf_iterations.csv"));
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::istringstream cells(line);
+    std::string cell;
+    for (int column = 0; std::getline(cells, cell, ','); ++column)
+      if (column < 5 || column > 7)
+        out += cell + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+std::string last_snapshot(const fs::path& run) {
+  std::string last;
+  for (const auto& e : fs::directory_iterator(run / "particles"))
+    if (e.path().extension() == ".h5" && e.path().filename().string() > last)
+      last = e.path().filename().string();
+  return last;
+}
+
+class SandingResume : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // The plots are not what is tested here; an empty plotting script saves seconds per run.
+    const fs::path no_plot = fs::temp_directory_path() / "sandbridge-sanding-resume-no-plot.py";
+    std::ofstream(no_plot) << "\n";
+    ::setenv("SANDBRIDGE_PLOT_SCRIPT", no_plot.c_str(), 1);
+    dir_ = fs::temp_directory_path() /
+           ("sandbridge-sanding-resume-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+            std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(SandingResume, KilledTwiceResumesBitIdentically) {
+  const fs::path straight = dir_ / "straight", killed = dir_ / "killed";
+  auto t0 = std::chrono::steady_clock::now();
+  const Result a = run_cli(shell_words(case_arguments(false)) + " --output " + straight.string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const double straight_seconds = seconds_since(t0);
+  EXPECT_FALSE(fs::exists(straight / "checkpoints"));  // off by default
+
+  // Killed just after the dry-state checkpoint (step 0), resumed from it, killed again after a
+  // checkpoint inside the coupling, resumed from that one to the end.
+  auto args = case_arguments(true);
+  args.insert(args.end(), {"--output", killed.string()});
+  const long first = kill_after_checkpoint(args, killed, -1);
+  EXPECT_EQ(first, 0) << "the first kill should fall before the second checkpoint";
+  const long second =
+      kill_after_checkpoint({"run", "--resume", killed.string(), "--quiet"}, killed, first);
+  EXPECT_GT(second, first);
+  EXPECT_LT(second, kIterations * kStepsPerIteration);
+  EXPECT_EQ(second % kCheckpointSteps, 0);
+  t0 = std::chrono::steady_clock::now();
+  const Result b = run_cli("run --resume " + killed.string() + " --quiet");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  std::printf(
+      "uninterrupted run %.2f s; killed at checkpoints of steps %ld and %ld; the last "
+      "resumed run %.2f s\n",
+      straight_seconds, first, second, seconds_since(t0));
+  const std::string log = slurp(killed / "log.txt");
+  EXPECT_NE(log.find("at step 0\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("at step " + std::to_string(second) + "\n"), std::string::npos) << log;
+
+  const nlohmann::json ra = numbers_of(straight), rb = numbers_of(killed);
+  EXPECT_EQ(ra, rb) << ra.dump(1) << "\n" << rb.dump(1);
+  EXPECT_GT(ra["produced_grains"].get<long>(), 0);  // the production record is exercised
+  EXPECT_EQ(ra["flow"]["iterations"].get<int>(), kIterations);
+  EXPECT_EQ(iteration_numbers(straight), iteration_numbers(killed));
+  for (const char* table :
+       {"sand_production.csv", "produced_clusters.csv", "profile_flow.csv", "profile_dry.csv",
+        "breakout_final_tension.csv", "breakout_final_shear.csv"})
+    EXPECT_EQ(slurp(straight / table), slurp(killed / table)) << table;
+  EXPECT_EQ(slurp(straight / "particles" / "particles.xdmf"),
+            slurp(killed / "particles" / "particles.xdmf"));
+  const std::string last = last_snapshot(straight);
+  ASSERT_EQ(last, last_snapshot(killed));
+  for (const char* field : {"position", "velocity"}) {
+    const auto pa = sandbridge::dem::read_snapshot_dataset(straight / "particles" / last, field);
+    const auto pb = sandbridge::dem::read_snapshot_dataset(killed / "particles" / last, field);
+    ASSERT_EQ(pa.size(), pb.size());
+    EXPECT_EQ(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(double)), 0) << field;
+  }
+}
+
+// A scene section written to order, standing in for what another scene or another layout of
+// this one leaves in a checkpoint.
+struct ForeignScene : sandbridge::dem::Checkpointable {
+  std::string scene_name;            ///< empty: none written (the consolidation scene writes none)
+  std::vector<std::int64_t> layout;  ///< schedule, vessel shape, iteration columns
+  std::string checkpoint_section() const override { return "scene"; }
+  void save_checkpoint(sandbridge::dem::SectionWriter& out) const override {
+    if (!scene_name.empty())
+      out.write_text("scene name", scene_name);
+    if (!layout.empty())
+      out.write_integers("layout", layout);
+    out.write_integers("counters", {0, 0, 0});
+  }
+  void load_checkpoint(const sandbridge::dem::SectionReader&) override {}
+};
+
+ForeignScene foreign(std::string scene_name, std::vector<std::int64_t> layout = {}) {
+  ForeignScene s;
+  s.scene_name = std::move(scene_name);
+  s.layout = std::move(layout);
+  return s;
+}
+
+TEST_F(SandingResume, RefusesACheckpointOfAnotherSceneOrLayoutNamingTheMismatch) {
+  // One iteration with checkpoints: a real header (versions, parameters) to forge from.
+  const fs::path run = dir_ / "run";
+  auto args = case_arguments(true);
+  args.insert(args.end(), {"--set", "SPF/Coupling cycle/maximum iterations=1"});
+  const Result a = run_cli(shell_words(args) + " --output " + run.string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const fs::path checkpoint = sandbridge::bridge::newest_checkpoint(run);
+  ASSERT_FALSE(checkpoint.empty());
+  const sandbridge::dem::CheckpointHeader header =
+      sandbridge::dem::read_checkpoint_header(checkpoint);
+
+  const auto refused = [&](const std::string& name, const ForeignScene& scene,
+                           const std::vector<std::string>& fragments) {
+    const fs::path d = dir_ / name;
+    fs::create_directories(d / "checkpoints");
+    std::ofstream(d / "parameters.prm") << header.parameters;
+    sandbridge::dem::write_checkpoint(d / "checkpoints" / checkpoint.filename(), header, {&scene});
+    const Result r = run_cli("run --resume " + d.string() + " --quiet");
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    for (const auto& f : fragments)
+      EXPECT_NE(r.output.find(f), std::string::npos) << name << ": " << r.output;
+  };
+  const std::int64_t cylinder = 1, columns = 10;
+  refused("unnamed", foreign(""),
+          {"written by another scene", "this case runs scene 'spf-sanding'"});
+  refused("consolidation", foreign("dem-box-consolidation"),
+          {"written by scene 'dem-box-consolidation'", "cannot continue it"});
+  refused("schedule", foreign("spf-sanding", {1, cylinder, columns}),
+          {"follows a loading schedule, this case has none", "Loading schedule/steps"});
+  refused("block", foreign("spf-sanding", {0, 0, columns}),
+          {"the checkpoint's sample is a box, this case's a cylinder", "Packing/vessel"});
+}
+
+}  // namespace
