@@ -21,7 +21,8 @@ void CheckpointParameters::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("interval steps", "0", dealii::Patterns::Integer(0),
                     "Steps between checkpoints of the full state (sandbridge run --resume DIR "
                     "continues from the newest); 0 means not by steps. Checked where the scene "
-                    "checks convergence (every 100 steps in the DEM scenes).");
+                    "checks convergence (every 100 steps in the DEM scenes; after each coupling "
+                    "iteration in spf-sanding, counting its DEM steps from the dry state).");
   prm.declare_entry("interval seconds", "0", dealii::Patterns::Double(0.0),
                     "Wall-clock seconds between checkpoints; 0 means not by time. Units: s");
   prm.leave_subsection();
