@@ -5,8 +5,10 @@
 // coupling, and resumed to the end. Its results must equal those of the uninterrupted run bit for
 // bit (same thread count): produced sand, particles left, the iteration table but for its
 // wall-clock columns, the stress and pressure profile, the production record and the final
-// particle positions. And the refusals: a checkpoint whose scene section is another scene's, or
-// of a case with another layout, is refused with the mismatch named.
+// particle positions. The cut-down step-rate block is killed once inside its loading schedule and
+// must end its steps at the same times with the same sand. And the refusals: a checkpoint whose
+// scene section is another scene's, or of a case with another layout, is refused with the mismatch
+// named.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -38,23 +40,14 @@ constexpr long kStepsPerIteration = 500;
 constexpr int kIterations = 6;
 constexpr long kCheckpointSteps = 2 * kStepsPerIteration;  // every two coupling iterations
 
-// twc-risnes-small cut down to seconds: coarser grains (0.8-1.3 mm, ~900), capped equilibria,
-// 2 MPa far field and 0.5 MPa fluid pressure, six iterations that never count as converged.
-std::vector<std::string> case_arguments(bool checkpoints) {
+std::vector<std::string> with_sets(const std::string& case_file, std::vector<std::string> sets,
+                                   bool checkpoints) {
   std::vector<std::string> args = {
-      "run", std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/twc-risnes/twc-risnes-small.prm",
-      "--quiet"};
-  std::vector<std::string> sets = {
-      "Packing/radius min=0.0008",
-      "Packing/max equilibrium steps=5000",
-      "Sanding test/max equilibrium steps=3000",
-      "Sanding test/Sigma H=2e6",
-      "Sanding test/Sigma h=2e6",
-      "Sanding test/axial stress=2e6",
-      "SPF/Darcy flow/outer pressure=0.5e6",
-      "SPF/Coupling cycle/DEM steps per iteration=" + std::to_string(kStepsPerIteration),
-      "SPF/Coupling cycle/maximum iterations=" + std::to_string(kIterations),
-      "SPF/Coupling cycle/tolerance=1e-9"};
+      "run", std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/" + case_file, "--quiet"};
+  sets.insert(sets.end(),
+              {"Packing/radius min=0.0008", "Packing/max equilibrium steps=5000",
+               "Sanding test/max equilibrium steps=3000",
+               "SPF/Coupling cycle/DEM steps per iteration=" + std::to_string(kStepsPerIteration)});
   if (checkpoints)
     sets.push_back("Checkpoint/interval steps=" + std::to_string(kCheckpointSteps));
   for (const auto& s : sets) {
@@ -62,6 +55,29 @@ std::vector<std::string> case_arguments(bool checkpoints) {
     args.push_back(s);
   }
   return args;
+}
+
+// twc-risnes-small cut down to seconds: coarser grains (0.8-1.3 mm, ~900), capped equilibria,
+// 2 MPa far field and 0.5 MPa fluid pressure, six iterations that never count as converged.
+std::vector<std::string> case_arguments(bool checkpoints) {
+  return with_sets("twc-risnes/twc-risnes-small.prm",
+                   {"Sanding test/Sigma H=2e6", "Sanding test/Sigma h=2e6",
+                    "Sanding test/axial stress=2e6", "SPF/Darcy flow/outer pressure=0.5e6",
+                    "SPF/Coupling cycle/maximum iterations=" + std::to_string(kIterations),
+                    "SPF/Coupling cycle/tolerance=1e-9"},
+                   checkpoints);
+}
+
+// block-sanding-small-step-rate cut down likewise (~1,200 grains, one thread, an 8-block ring),
+// its schedule to three steps of 0.4 ms (about four iterations each) with a short rate window,
+// so that steps end by duration and by steadiness.
+std::vector<std::string> schedule_arguments(bool checkpoints) {
+  return with_sets("block-sanding/block-sanding-small-step-rate.prm",
+                   {"Sanding test/threads=1", "SPF/Flow grid/blocks theta=8",
+                    "Loading schedule/steps=3e6 3e6 0.5e6 0.0004; 4e6 4e6 1e6 0.0004; "
+                    "5e6 5e6 1.5e6 0.0004",
+                    "Loading schedule/minimum hold=0.0002", "Loading schedule/rate window=0.0001"},
+                   checkpoints);
 }
 
 std::string shell_words(const std::vector<std::string>& args) {
@@ -149,6 +165,27 @@ std::string last_snapshot(const fs::path& run) {
   return last;
 }
 
+// Everything but the wall-clock times, bit for bit: summary numbers, tables, final particles.
+void expect_same_outputs(const fs::path& straight, const fs::path& killed) {
+  const nlohmann::json ra = numbers_of(straight), rb = numbers_of(killed);
+  EXPECT_EQ(ra, rb) << ra.dump(1) << "\n" << rb.dump(1);
+  EXPECT_EQ(iteration_numbers(straight), iteration_numbers(killed));
+  for (const char* table :
+       {"sand_production.csv", "produced_clusters.csv", "profile_flow.csv", "profile_dry.csv",
+        "breakout_final_tension.csv", "breakout_final_shear.csv"})
+    EXPECT_EQ(slurp(straight / table), slurp(killed / table)) << table;
+  EXPECT_EQ(slurp(straight / "particles" / "particles.xdmf"),
+            slurp(killed / "particles" / "particles.xdmf"));
+  const std::string last = last_snapshot(straight);
+  ASSERT_EQ(last, last_snapshot(killed));
+  for (const char* field : {"position", "velocity"}) {
+    const auto pa = sandbridge::dem::read_snapshot_dataset(straight / "particles" / last, field);
+    const auto pb = sandbridge::dem::read_snapshot_dataset(killed / "particles" / last, field);
+    ASSERT_EQ(pa.size(), pb.size());
+    EXPECT_EQ(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(double)), 0) << field;
+  }
+}
+
 class SandingResume : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -197,25 +234,35 @@ TEST_F(SandingResume, KilledTwiceResumesBitIdentically) {
   EXPECT_NE(log.find("at step 0\n"), std::string::npos) << log;
   EXPECT_NE(log.find("at step " + std::to_string(second) + "\n"), std::string::npos) << log;
 
-  const nlohmann::json ra = numbers_of(straight), rb = numbers_of(killed);
-  EXPECT_EQ(ra, rb) << ra.dump(1) << "\n" << rb.dump(1);
-  EXPECT_GT(ra["produced_grains"].get<long>(), 0);  // the production record is exercised
-  EXPECT_EQ(ra["flow"]["iterations"].get<int>(), kIterations);
-  EXPECT_EQ(iteration_numbers(straight), iteration_numbers(killed));
-  for (const char* table :
-       {"sand_production.csv", "produced_clusters.csv", "profile_flow.csv", "profile_dry.csv",
-        "breakout_final_tension.csv", "breakout_final_shear.csv"})
-    EXPECT_EQ(slurp(straight / table), slurp(killed / table)) << table;
-  EXPECT_EQ(slurp(straight / "particles" / "particles.xdmf"),
-            slurp(killed / "particles" / "particles.xdmf"));
-  const std::string last = last_snapshot(straight);
-  ASSERT_EQ(last, last_snapshot(killed));
-  for (const char* field : {"position", "velocity"}) {
-    const auto pa = sandbridge::dem::read_snapshot_dataset(straight / "particles" / last, field);
-    const auto pb = sandbridge::dem::read_snapshot_dataset(killed / "particles" / last, field);
-    ASSERT_EQ(pa.size(), pb.size());
-    EXPECT_EQ(std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(double)), 0) << field;
+  expect_same_outputs(straight, killed);
+  const nlohmann::json r = numbers_of(straight);
+  EXPECT_GT(r["produced_grains"].get<long>(), 0);  // the production record is exercised
+  EXPECT_EQ(r["flow"]["iterations"].get<int>(), kIterations);
+}
+
+// The step-rate block killed once inside its schedule: the steps end at the same times with the
+// same produced sand, and everything else as above.
+TEST_F(SandingResume, StepRateScheduleKilledInsideAStepResumesBitIdentically) {
+  const fs::path straight = dir_ / "straight", killed = dir_ / "killed";
+  const Result a =
+      run_cli(shell_words(schedule_arguments(false)) + " --output " + straight.string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  auto args = schedule_arguments(true);
+  args.insert(args.end(), {"--output", killed.string()});
+  const long step = kill_after_checkpoint(args, killed, 0);
+  EXPECT_GT(step, 0);
+  const Result b = run_cli("run --resume " + killed.string() + " --quiet");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  std::printf("step-rate block killed at the checkpoint of step %ld\n", step);
+  expect_same_outputs(straight, killed);
+  const nlohmann::json r = numbers_of(straight);
+  ASSERT_EQ(r["schedule"].size(), 3u);
+  bool steady = false, duration = false;
+  for (const auto& o : r["schedule"]) {
+    steady = steady || o["ended"] == "steady";
+    duration = duration || o["ended"] == "duration";
   }
+  EXPECT_TRUE(steady && duration) << r["schedule"].dump(1);
 }
 
 // A scene section written to order, standing in for what another scene or another layout of
