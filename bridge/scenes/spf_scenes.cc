@@ -7,6 +7,10 @@
 // (1982, Eq. 3.24-3.28) for the isotropic cylinder, dry and with flow, the plastic radius as the
 // location of the sigma_theta peak (section 3.3.3); breakout maps (Fig. 3.15); cumulative sand
 // (Fig. 3.17-3.19); how the cost splits between flow and DEM.
+//
+// Checkpoints (subsection Checkpoint, off by default): the dry state once, then after each
+// coupling iteration at which an interval has passed; `sandbridge run --resume DIR` continues
+// from the newest and, on the same thread count, ends bit-identical to an uninterrupted run.
 
 #include <deal.II/base/parameter_handler.h>
 
