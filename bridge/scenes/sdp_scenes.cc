@@ -65,12 +65,19 @@ void run_undrained(const dealii::ParameterHandler& prm, RunContext& context) {
                    "eps_v / (n0 C_w) [Pa]",
                    "mean effective stress [Pa]",
                    "virtual water modulus [Pa]",
-                   "steps [1]"};
-  table.rows.push_back({0, 0, 0, 0, 0, 0, 0, 0, r.calibrated_modulus, 0});
+                   "steps [1]",
+                   "water stiffness updates in the step [1]"};
+  table.rows.push_back({0, 0, 0, 0, 0, 0, 0, 0, r.calibrated_modulus, 0, 0});
   for (const auto& s : r.steps)
     table.rows.push_back({s.total_stress, s.volumetric_strain, s.pore_pressure, s.void_pressure,
                           s.void_pressure_exact, s.skempton, s.strain_closed_form,
-                          s.effective_stress, s.virtual_modulus, static_cast<double>(s.steps)});
+                          s.effective_stress, s.virtual_modulus, static_cast<double>(s.steps),
+                          static_cast<double>(s.updates_within)});
+  for (std::size_t k = 0; k < r.steps.size(); ++k)
+    if (r.steps[k].following_diverged)
+      context.log("warning: undrained step " + std::to_string(k + 1) +
+                  ": the water elements could not follow the pore volume (the updates within "
+                  "the step would raise E_w more than tenfold: the grains rearrange)");
   context.write_csv("undrained_compression.csv", table);
 
   auto& res = context.results();

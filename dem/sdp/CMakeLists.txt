@@ -8,6 +8,7 @@ add_library(sandbridge_sdp
   undrained_compression.cc
   oedometer.cc
   triaxial_undrained.cc
+  pore_volume_following.cc
 )
 target_include_directories(sandbridge_sdp PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(sandbridge_sdp PUBLIC sandbridge_dem sandbridge_spf PRIVATE sandbridge_warnings)

@@ -1,5 +1,7 @@
 #include "dem/sdp/undrained_compression.h"
 
+#include "dem/sdp/pore_volume_following.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -8,6 +10,7 @@
 #include "dem/packing/radius_expansion.h"
 #include "dem/packing/size_distribution.h"
 #include "dem/sdp/cubic_lattice.h"
+#include "dem/sdp/pore_volume_following.h"
 #include "dem/sdp/sample_volume.h"
 #include "dem/sdp/water_element.h"
 #include "dem/sdp/water_elements.h"
@@ -57,6 +60,14 @@ void UndrainedCompressionParameters::declare_parameters(ParameterSchema& s) {
   s.declare_bool("incremental update", true,
                  "Update the water stiffness between load steps from the pore pressure the void "
                  "change implies (Eq. 4.53-4.55).");
+  s.declare_integer("update interval", 0, 0, 1000000000,
+                    "DEM steps between updates of the water stiffness within an undrained load "
+                    "step (Eq. 4.53-4.55 applied during the step, so that the water elements "
+                    "follow the pore-volume pressure also while the grains rearrange); 0: "
+                    "update between load steps only, as the thesis.");
+  s.declare_real("update tolerance", 2.0e-3, 0.0, 1.0, "1",
+                 "Within-step updates: relative difference of the water-element and the "
+                 "pore-volume pressure at which a load step is in equilibrium.");
   s.declare_real("stress tolerance", 1.0e-3, 0.0, 1.0, "1",
                  "Relative distance of every wall stress from its target at equilibrium.");
   s.declare_real("unbalanced force tolerance", 1.0e-3, 0.0, 1.0, "1",
@@ -89,6 +100,8 @@ void UndrainedCompressionParameters::parse_parameters(const ParameterValues& giv
   load_increment = v.get_real("load increment");
   maximum_stress = v.get_real("maximum stress");
   incremental_update = v.get_bool("incremental update");
+  update_interval = v.get_integer("update interval");
+  update_tolerance = v.get_real("update tolerance");
   stress_tolerance = v.get_real("stress tolerance");
   unbalanced_force_tolerance = v.get_real("unbalanced force tolerance");
   max_steps = v.get_integer("max steps");
@@ -182,20 +195,26 @@ UndrainedCompressionResult run_undrained_compression(
   // Seating is isotropic in both vessels; the measured stages load the box on all six walls and
   // the cylinder through its platens only.
   bool seated_yet = false;
-  const auto equilibrate = [&](double stress, double stress_tolerance, double force_tolerance) {
+  const auto equilibrate_for = [&](double stress, double stress_tolerance, double force_tolerance,
+                                   long max_steps) {
     ConsolidationResult r;
     if (!cylinder) {
       r = consolidate_box(sim, first, {stress, stress, stress}, stress_tolerance, force_tolerance,
-                          q.max_steps);
+                          max_steps);
     } else {
       const CylinderConsolidationResult c =
           seated_yet ? compress_cylinder_axially(sim, walls, stress, stress_tolerance,
-                                                 force_tolerance, q.max_steps)
+                                                 force_tolerance, max_steps)
                      : consolidate_cylinder(sim, walls, stress, stress, stress_tolerance,
-                                            force_tolerance, q.max_steps);
+                                            force_tolerance, max_steps);
       r.converged = c.converged;
       r.steps = c.steps;
     }
+    return r;
+  };
+  const auto equilibrate = [&](double stress, double stress_tolerance, double force_tolerance) {
+    const ConsolidationResult r =
+        equilibrate_for(stress, stress_tolerance, force_tolerance, q.max_steps);
     result.converged = result.converged && r.converged;
     return r;
   };
@@ -246,13 +265,35 @@ UndrainedCompressionResult run_undrained_compression(
   while (targets.back() + q.load_increment <= q.maximum_stress * (1.0 + 1e-12))
     targets.push_back(targets.back() + q.load_increment);
   const int n_steps = static_cast<int>(targets.size());
+  // Eq. 4.53-4.55 within the load step, when asked for (pore_volume_following.h).
+  PoreVolumeFollowing following;
+  following.update_interval = q.update_interval;
+  following.tolerance = q.update_tolerance;
+  following.max_steps = q.max_steps;
+  UndrainedStepDriver driver;
+  driver.pore_volume_pressure = [&] {
+    return pore_pressure_from_volumes(seated, volumes(), q.water_compressibility).linear;
+  };
+  driver.water_pressure = [&] {
+    return average_stresses(measure_particle_stresses(sim, water, volumes().porosity()))
+        .pore_pressure;
+  };
+  const auto equilibrate_undrained = [&](double stress) {
+    driver.equilibrate = [&, stress](long budget) {
+      return equilibrate_for(stress, q.stress_tolerance, q.unbalanced_force_tolerance, budget);
+    };
+    const FollowingResult f = undrained_step_following_pore_volume(water, following, driver);
+    result.converged = result.converged && f.converged;
+    return f;
+  };
   for (int k = 1; k <= n_steps; ++k) {
     UndrainedStep step;
     step.virtual_modulus = water.virtual_modulus();
-    const ConsolidationResult r = equilibrate(targets[static_cast<std::size_t>(k - 1)],
-                                              q.stress_tolerance, q.unbalanced_force_tolerance);
+    const FollowingResult r = equilibrate_undrained(targets[static_cast<std::size_t>(k - 1)]);
     step.steps = r.steps;
     step.converged = r.converged;
+    step.updates_within = r.updates;
+    step.following_diverged = r.diverged;
     const SampleVolumes now = volumes();
     step.total_stress = loading_stress() - seated_stress;
     step.lateral_stress = cylinder ? sim.walls()[walls.outer].stress() - seated_lateral : 0.0;

@@ -53,6 +53,8 @@ struct UndrainedCompressionParameters {
   double load_increment = 1.0e6;           ///< Pa, undrained steps after the first
   double maximum_stress = 5.0e6;           ///< Pa
   bool incremental_update = true;          ///< Eq. 4.53-4.55 between steps
+  long update_interval = 0;                ///< DEM steps between updates within a step; 0: none
+  double update_tolerance = 2.0e-3;        ///< relative, water-element vs pore-volume pressure
   double stress_tolerance = 1.0e-3;        ///< relative, at equilibrium
   double unbalanced_force_tolerance = 1.0e-3;
   long max_steps = 400000;  ///< per stage
@@ -67,7 +69,10 @@ struct UndrainedStep {
   double void_pressure_exact = 0.0;  ///< K_f ln(V_p0 / V_p) (Pa)
   double skempton = 0.0;             ///< B dsigma, Eq. 4.52 (Pa)
   double strain_closed_form = 0.0;   ///< eps_v / (n0 C_w) (Pa)
-  double virtual_modulus = 0.0;      ///< E_w during the step (Pa)
+  double virtual_modulus = 0.0;      ///< E_w at the start of the step (Pa)
+  int updates_within = 0;            ///< updates of E_w within the step (update interval > 0)
+  bool following_diverged = false;   ///< the updates within the step stopped (see
+                                     ///< PoreVolumeFollowing::max_modulus_growth)
   double effective_stress = 0.0;     ///< mean of Eq. 5.6 (Pa)
   long steps = 0;
   bool converged = false;

@@ -14,6 +14,7 @@
 #include "dem/packing/box_sample.h"
 #include "dem/sdp/cubic_lattice.h"
 #include "dem/sdp/oedometer.h"
+#include "dem/sdp/pore_volume_following.h"
 #include "dem/sdp/terzaghi.h"
 #include "dem/sdp/undrained_compression.h"
 #include "dem/sdp/water_elements.h"
@@ -340,12 +341,99 @@ TEST(UndrainedCompression, IrregularPackingFollowsSkemptonB) {
   EXPECT_LT(r.error_against_stress, 0.05) << "B = " << r.skempton_b;
   // Against the volumetric strain from the second step on, once Eq. 4.53-4.55 has updated the
   // water stiffness: the first step, with the stiffness calibrated on the drained increment,
-  // is 10 % low, because the skeleton is softer at the small effective stress increment of the
-  // undrained step than its drained C_s over 0.1-1 MPa, and the water elements see only the
-  // overlap increments, not the pore volume that rearrangement closes.
+  // is 10 % low, because the water elements see only the overlap increments, not the pore
+  // volume that rearrangement closes (grains slide more undrained, where the friction limit
+  // counts the effective normal force only).
   for (std::size_t k = 1; k < r.steps.size(); ++k)
     EXPECT_NEAR(r.steps[k].pore_pressure, r.steps[k].strain_closed_form,
                 0.05 * r.steps[k].strain_closed_form)
+        << "step " << k;
+}
+
+namespace {
+
+/// A stand-in for a load step: the water elements' pressure is proportional to E_w (as on fixed
+/// contacts without walls), and the pore-volume pressure is what `void_pressure` says.
+struct ProportionalStep {
+  Simulation sim;
+  WaterElements* water = nullptr;
+  double pressure_per_modulus = 1e-4;
+  UndrainedStepDriver driver(const std::function<double()>& void_pressure) {
+    UndrainedStepDriver d;
+    d.equilibrate = [](long budget) {
+      ConsolidationResult r;
+      r.converged = true;
+      r.steps = budget / 2;
+      return r;
+    };
+    d.pore_volume_pressure = void_pressure;
+    d.water_pressure = [this] { return pressure_per_modulus * water->virtual_modulus(); };
+    return d;
+  }
+};
+
+}  // namespace
+
+TEST(PoreVolumeFollowing, OneUpdateMeetsAPressureLinearInTheModulus) {
+  ProportionalStep step;
+  step.sim.contact().contact_modulus = kSolid / (4.0 * kRadius);
+  step.sim.add_particle({0, 0, 0}, kRadius, kDensity);
+  step.sim.setup();
+  WaterElements water(step.sim);
+  water.begin_undrained(1e9);  // u_water = 1e5 Pa
+  step.water = &water;
+  PoreVolumeFollowing settings;
+  settings.update_interval = 100;
+  const FollowingResult r =
+      undrained_step_following_pore_volume(water, settings, step.driver([] { return 1.3e5; }));
+  EXPECT_TRUE(r.converged);
+  EXPECT_FALSE(r.diverged);
+  EXPECT_EQ(r.updates, 1);
+  EXPECT_NEAR(water.virtual_modulus(), 1.3e9, 1e-9 * 1.3e9);
+}
+
+TEST(PoreVolumeFollowing, StopsWhenThePoreVolumeRunsAwayFromTheWater) {
+  // A collapsing skeleton: every update is answered by a larger pore-volume loss, as the loose
+  // irregular oedometer did (3.4 MPa under a 0.1 MPa load). The updates stop before E_w grows
+  // tenfold, and the step is reported as not following.
+  ProportionalStep step;
+  step.sim.contact().contact_modulus = kSolid / (4.0 * kRadius);
+  step.sim.add_particle({0, 0, 0}, kRadius, kDensity);
+  step.sim.setup();
+  WaterElements water(step.sim);
+  water.begin_undrained(1e9);
+  step.water = &water;
+  PoreVolumeFollowing settings;
+  settings.update_interval = 100;
+  settings.max_steps = 10000;
+  const FollowingResult r = undrained_step_following_pore_volume(water, settings, step.driver([&] {
+    return 3.0 * step.pressure_per_modulus * water.virtual_modulus();
+  }));
+  EXPECT_FALSE(r.converged);
+  EXPECT_TRUE(r.diverged);
+  EXPECT_EQ(r.updates, 2);  // 1e9 -> 3e9 -> 9e9; 2.7e10 would pass 10 x 1e9
+  EXPECT_NEAR(water.virtual_modulus(), 9e9, 1e-9 * 9e9);
+}
+
+TEST(UndrainedCompression, WaterStiffnessUpdatedWithinTheStepFollowsThePoreVolume) {
+  // The sample of IrregularPackingFollowsSkemptonB, with Eq. 4.53-4.55 applied every 500 DEM
+  // steps within each load step: the water elements then carry the pore-volume pressure also in
+  // the first step (where the update between steps leaves them 10 % low), and the pressure
+  // still follows B dsigma with the drained C_s, which the update does not use.
+  UndrainedCompressionParameters q;
+  q.packing = "irregular";
+  q.n_particles = 250;
+  q.box_size = 8.0e-3;
+  q.seating_stress = 1.0e5;
+  q.update_interval = 500;
+  const UndrainedCompressionResult r = run_undrained_compression(q);
+  ASSERT_TRUE(r.converged);
+  ASSERT_EQ(r.steps.size(), 5u);
+  EXPECT_GE(r.steps[0].updates_within, 1);
+  EXPECT_LT(r.error_against_stress, 0.05) << "B = " << r.skempton_b;
+  for (std::size_t k = 0; k < r.steps.size(); ++k)
+    EXPECT_NEAR(r.steps[k].pore_pressure, r.steps[k].strain_closed_form,
+                0.01 * r.steps[k].strain_closed_form)
         << "step " << k;
 }
 
