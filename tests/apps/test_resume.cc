@@ -28,7 +28,9 @@ namespace fs = std::filesystem;
 namespace {
 
 using sandbridge::testing::run_cli;
+using sandbridge::testing::seconds_since;
 using sandbridge::testing::slurp;
+using sandbridge::testing::start_cli;
 using Result = sandbridge::testing::CliResult;
 
 constexpr double kCheckpointSeconds = 0.3;
@@ -59,23 +61,6 @@ std::string case_arguments() {
   return args;
 }
 
-// Starts sandbridge without a shell so that the test holds its process id.
-pid_t start_cli(const std::vector<std::string>& arguments) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(SANDBRIDGE_EXECUTABLE));
-    for (const auto& a : arguments)
-      argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(SANDBRIDGE_EXECUTABLE, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
 std::vector<std::string> split_arguments(const std::string& args) {
   // The case arguments as argv entries: words, with "..." groups kept whole.
   std::vector<std::string> out;
@@ -95,10 +80,6 @@ std::vector<std::string> split_arguments(const std::string& args) {
   if (!word.empty())
     out.push_back(word);
   return out;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 class Resume : public ::testing::Test {

@@ -33,7 +33,9 @@ namespace fs = std::filesystem;
 namespace {
 
 using sandbridge::testing::run_cli;
+using sandbridge::testing::seconds_since;
 using sandbridge::testing::slurp;
+using sandbridge::testing::start_cli;
 using Result = sandbridge::testing::CliResult;
 
 constexpr long kStepsPerIteration = 500;
@@ -87,33 +89,12 @@ std::string shell_words(const std::vector<std::string>& args) {
   return line;
 }
 
-// Starts sandbridge without a shell so that the test holds its process id.
-pid_t start_cli(const std::vector<std::string>& arguments) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(SANDBRIDGE_EXECUTABLE));
-    for (const auto& a : arguments)
-      argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(SANDBRIDGE_EXECUTABLE, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
 // Step of the newest complete checkpoint in run_dir (from its name), -1 when there is none.
 long newest_step(const fs::path& run_dir) {
   const fs::path file = sandbridge::bridge::newest_checkpoint(run_dir);
   if (file.empty())
     return -1;
   return std::stol(file.filename().string().substr(std::strlen("checkpoint_"), 12));
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 // Starts `arguments`, waits until the run has a checkpoint past `after_step`, kills it with
