@@ -130,6 +130,67 @@ double WaterElements::wall_force(std::size_t wall, std::size_t i, double overlap
   return k * (overlap - reference_wall_overlap(wall, i));
 }
 
+// ---- Checkpoints ------------------------------------------------------------------------------
+
+namespace {
+
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const Vec3& x : v)
+    out.insert(out.end(), {x.x, x.y, x.z});
+  return out;
+}
+
+}  // namespace
+
+void WaterElements::save_checkpoint(SectionWriter& out) const {
+  out.write_real("virtual modulus", modulus_);
+  out.write_reals("stiffness", stiffness_);
+  out.write_reals("stiffness at dissipation", stiffness_at_dissipation_);
+  out.write_reals("reference position", flatten(reference_position_));
+  out.write_integer("walls", static_cast<std::int64_t>(reference_wall_overlap_.size()));
+  for (std::size_t w = 0; w < reference_wall_overlap_.size(); ++w)
+    out.write_reals("reference wall overlap " + std::to_string(w), reference_wall_overlap_[w]);
+}
+
+void WaterElements::load_checkpoint(const SectionReader& in) {
+  // Every particle of the restored Simulation needs its slot; ids never shrink.
+  std::size_t n_ids = 0;
+  for (std::uint32_t id : sim_.particles().id)
+    n_ids = std::max<std::size_t>(n_ids, id + 1);
+  auto stiffness = in.read_reals("stiffness");
+  if (stiffness.size() < n_ids)
+    throw CheckpointError(in.where() + "/stiffness holds " + std::to_string(stiffness.size()) +
+                          " water elements, the restored DEM has particle ids up to " +
+                          std::to_string(n_ids - 1));
+  const std::size_t n = stiffness.size();
+  auto at_dissipation = in.read_reals("stiffness at dissipation");
+  if (!at_dissipation.empty() && at_dissipation.size() != n)
+    throw CheckpointError(in.where() + "/stiffness at dissipation holds " +
+                          std::to_string(at_dissipation.size()) + " values where 0 or " +
+                          std::to_string(n) + " were expected");
+  const auto positions = in.read_reals("reference position");
+  if (!positions.empty() && positions.size() != 3 * n)
+    throw CheckpointError(in.where() + "/reference position holds " +
+                          std::to_string(positions.size()) + " values where 0 or " +
+                          std::to_string(3 * n) + " were expected");
+  const auto n_walls = static_cast<std::size_t>(in.read_integer("walls"));
+  if (n_walls != 0 && n_walls != sim_.walls().size())
+    throw CheckpointError(in.where() + ": reference overlaps of " + std::to_string(n_walls) +
+                          " walls, the restored DEM has " + std::to_string(sim_.walls().size()));
+  std::vector<std::vector<double>> wall_overlaps;
+  for (std::size_t w = 0; w < n_walls; ++w)
+    wall_overlaps.push_back(in.read_reals("reference wall overlap " + std::to_string(w), n));
+  modulus_ = in.read_real("virtual modulus");
+  stiffness_ = std::move(stiffness);
+  stiffness_at_dissipation_ = std::move(at_dissipation);
+  reference_position_.clear();
+  for (std::size_t k = 0; k < positions.size(); k += 3)
+    reference_position_.push_back({positions[k], positions[k + 1], positions[k + 2]});
+  reference_wall_overlap_ = std::move(wall_overlaps);
+}
+
 // ---- Measurement ------------------------------------------------------------------------------
 
 double ParticleStresses::pore_pressure(std::size_t i) const {

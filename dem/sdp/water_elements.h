@@ -10,18 +10,24 @@
 // The class is the Simulation's ContactNormalExtension; the free functions measure the pore
 // pressure the water elements carry (Eq. 4.47, 5.1-5.2), sample averages (Eq. 5.5-5.6) and the
 // effective stress (Eq. 5.3). Compression positive.
+//
+// Checkpoints: the water elements are a section of their own ("water elements"): the stiffness,
+// the reference geometry and E_w by stable id. The Simulation they attach to is restored first
+// (its own section); the coupling to it (set_contact_extension) is the owner's.
 
 #include <array>
 #include <cstddef>
 #include <functional>
+#include <string>
 #include <vector>
 
+#include "dem/core/checkpointable.h"
 #include "dem/core/simulation.h"
 #include "dem/core/vec3.h"
 
 namespace sandbridge::dem::sdp {
 
-class WaterElements final : public ContactNormalExtension {
+class WaterElements final : public ContactNormalExtension, public Checkpointable {
  public:
   /// Attaches to `sim` as its contact extension, with zero water stiffness until
   /// begin_undrained(). Requires the linear contact law (throws InputError otherwise).
@@ -57,6 +63,12 @@ class WaterElements final : public ContactNormalExtension {
   double pair_stiffness(std::size_t i, std::size_t j) const override;
   double wall_force(std::size_t wall, std::size_t i, double overlap) const override;
   double wall_stiffness(std::size_t wall, std::size_t i) const override;
+
+  // Checkpointable: the state by stable id, restored into water elements attached to the
+  // restored Simulation (same particle ids and walls; throws CheckpointError otherwise).
+  std::string checkpoint_section() const override { return "water elements"; }
+  void save_checkpoint(SectionWriter& out) const override;
+  void load_checkpoint(const SectionReader& in) override;
 
  private:
   void set_modulus_without_check(double virtual_water_modulus);
