@@ -1,6 +1,7 @@
 #include "dem/sdp/triaxial_undrained.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 
@@ -278,19 +279,97 @@ double average_grain_stiffness(const TriaxialTestParameters& q) {
 
 }  // namespace
 
-TriaxialResult run_triaxial_test(const TriaxialTestParameters& q,
-                                 const std::function<void(double)>& progress) {
-  Simulation sim;
-  sim.contact().law = ContactLaw::linear;
-  sim.contact().law_name = "linear";
-  sim.contact().contact_modulus = q.contact_modulus;
-  sim.contact().shear_normal_ratio = q.shear_normal_ratio;
-  sim.contact().friction = q.friction;
-  sim.integration().local_damping = q.local_damping;
-  if (q.gravity)
-    sim.integration().gravity = {0.0, 0.0, -9.8};
-  sim.set_threads(q.threads);
+namespace {
 
+// The record's fields in a fixed order, for the checkpoint.
+constexpr std::size_t kRecordFields = 17;
+
+std::array<double, kRecordFields> record_values(const TriaxialRecord& r) {
+  return {r.axial_strain,       r.volumetric_strain,     r.axial_stress,
+          r.radial_stress,      r.deviator_walls,        r.pore_pressure,
+          r.void_pressure,      r.void_pressure_sample,  r.void_pressure_exact,
+          r.deviator_effective, r.mean_effective,        r.mean_effective_walls,
+          r.sample_porosity,    r.sphere_porosity_upper, r.sphere_porosity_lower,
+          r.virtual_modulus,    r.unbalanced_force_ratio};
+}
+
+TriaxialRecord record_of(const double* v) {
+  TriaxialRecord r;
+  r.axial_strain = v[0];
+  r.volumetric_strain = v[1];
+  r.axial_stress = v[2];
+  r.radial_stress = v[3];
+  r.deviator_walls = v[4];
+  r.pore_pressure = v[5];
+  r.void_pressure = v[6];
+  r.void_pressure_sample = v[7];
+  r.void_pressure_exact = v[8];
+  r.deviator_effective = v[9];
+  r.mean_effective = v[10];
+  r.mean_effective_walls = v[11];
+  r.sample_porosity = v[12];
+  r.sphere_porosity_upper = v[13];
+  r.sphere_porosity_lower = v[14];
+  r.virtual_modulus = v[15];
+  r.unbalanced_force_ratio = v[16];
+  return r;
+}
+
+const char* drainage_name(TriaxialDrainage d) {
+  return d == TriaxialDrainage::drained ? "drained" : "undrained";
+}
+
+}  // namespace
+
+// Where the test stands. The phases: fresh (nothing done), prepared (consolidated, loading set
+// up, no record yet), loading (the records up to increment next - 1; undrained, the calibration
+// done and the water elements on).
+struct TriaxialTest::State {
+  enum class Phase : std::int64_t { fresh = 0, prepared = 1, loading = 2 };
+
+  explicit State(const TriaxialTestParameters& parameters) : q(parameters) {}
+
+  TriaxialTestParameters q;
+  Simulation sim;
+  // After sim: destroyed before it. The engine's extension is signed_water once undrained.
+  std::unique_ptr<WaterElements> water;
+  std::unique_ptr<SignedWaterElements> signed_water;
+  Phase phase = Phase::fresh;
+  VesselWalls w;
+  Reference ref;
+  TriaxialResult result;
+  int n_increments = 0;
+  int next = 0;            ///< the increment to apply next (1 .. n_increments)
+  long loading_steps = 0;  ///< DEM steps since the consolidated state, the trial included
+  std::function<void(double)> progress;
+
+  double height_after(int k) const { return ref.height * (1.0 - k * q.strain_increment); }
+
+  void finish_record(const TriaxialRecord& rec, int k) {
+    result.records.push_back(rec);
+    if (k > 0)
+      result.max_lateral_stress_error =
+          std::max(result.max_lateral_stress_error,
+                   std::abs(rec.radial_stress - q.horizontal_stress) / q.horizontal_stress);
+    result.max_abs_volumetric_strain =
+        std::max(result.max_abs_volumetric_strain, std::abs(rec.volumetric_strain));
+    if (progress)
+      progress(static_cast<double>(k) / n_increments);
+  }
+
+  void increment(int k) {
+    apply_increment(sim, w, height_after(k), q.steps_per_increment);
+    loading_steps += q.steps_per_increment;
+  }
+
+  void prepare();
+  void calibrate_undrained();
+  void drained_increment(int k);
+  void undrained_increment(int k);
+  void update_water_stiffness(const TriaxialRecord& rec);
+};
+
+void TriaxialTest::State::prepare() {
   // Preparation: radius expansion, then servo consolidation to (sigma_h, sigma_v).
   RadiusExpansionParameters packing;
   packing.vessel.shape = VesselShape::cylinder;
@@ -307,12 +386,11 @@ TriaxialResult run_triaxial_test(const TriaxialTestParameters& q,
   packing.force_tolerance = q.unbalanced_force_tolerance;
   packing.max_equilibrium_steps = q.max_equilibrium_steps;
   const PackingResult packed = pack_by_radius_expansion(sim, packing);
-  const VesselWalls w = packed.walls;
+  w = packed.walls;
   for (std::size_t k : {w.bottom, w.top, w.outer}) {
     sim.walls()[k].shear_normal_ratio = q.shear_normal_ratio;
     sim.walls()[k].servo_max_velocity = q.servo_max_velocity;
   }
-  TriaxialResult result;
   result.n_particles = packed.n_particles;
   result.packed_porosity = packed.porosity;
   result.wall_stiffness = packing.wall_stiffness;
@@ -342,86 +420,264 @@ TriaxialResult run_triaxial_test(const TriaxialTestParameters& q,
   sim.walls()[w.outer].servo = true;
   sim.walls()[w.outer].target_stress = q.horizontal_stress;
   result.time_step_solid = sim.time_step();
-  const Reference ref = take_reference(sim, w, q.measurement_sphere_fraction);
+  ref = take_reference(sim, w, q.measurement_sphere_fraction);
   result.consolidated_porosity = ref.volumes.porosity();
-  const int n_increments =
-      static_cast<int>(std::floor(q.max_axial_strain / q.strain_increment + 1e-9));
-  const auto height_after = [&](int k) { return ref.height * (1.0 - k * q.strain_increment); };
-  const auto finish_record = [&](const TriaxialRecord& rec, int k) {
-    result.records.push_back(rec);
-    if (k > 0)
-      result.max_lateral_stress_error =
-          std::max(result.max_lateral_stress_error,
-                   std::abs(rec.radial_stress - q.horizontal_stress) / q.horizontal_stress);
-    result.max_abs_volumetric_strain =
-        std::max(result.max_abs_volumetric_strain, std::abs(rec.volumetric_strain));
-    if (progress)
-      progress(static_cast<double>(k) / n_increments);
-  };
+  phase = Phase::prepared;
+}
 
-  if (q.drainage == TriaxialDrainage::drained) {
-    finish_record(measure_record(sim, w, q, ref, nullptr, 1.0), 0);
-    for (int k = 1; k <= n_increments; ++k) {
-      apply_increment(sim, w, height_after(k), q.steps_per_increment);
-      finish_record(measure_record(sim, w, q, ref, nullptr, 1.0), k);
-    }
-    return result;
-  }
-
-  // Undrained, Fig. 5.9. Stages 1-4: the first increment with the solid only gives the pore
-  // pressure of its pore-volume change and the water stiffness that carries it (Eq. 4.30).
-  WaterElements water(sim);
-  water.begin_undrained(0.0);  // reference: the consolidated sample
-  SignedWaterElements signed_water(water);
-  sim.set_contact_extension(&signed_water);
+// Undrained, Fig. 5.9. Stages 1-4: the first increment with the solid only gives the pore
+// pressure of its pore-volume change and the water stiffness that carries it (Eq. 4.30).
+// Stages 5-9 begin: back to the consolidated sample, solid and water on, the first record.
+void TriaxialTest::State::calibrate_undrained() {
+  water = std::make_unique<WaterElements>(sim);
+  water->begin_undrained(0.0);  // reference: the consolidated sample
+  signed_water = std::make_unique<SignedWaterElements>(*water);
+  sim.set_contact_extension(signed_water.get());
   const Simulation consolidated = sim;
-  apply_increment(sim, w, height_after(1), q.steps_per_increment);
-  const TriaxialRecord trial = measure_record(sim, w, q, ref, &water, 1.0);
+  increment(1);
+  const TriaxialRecord trial = measure_record(sim, w, q, ref, water.get(), 1.0);
   result.calibration_pressure = trial.void_pressure;
   result.calibrated_modulus = calibrate_virtual_modulus(
-      water, trial.void_pressure, trial.sample_porosity, {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0});
-  // Stages 5-9: back to the consolidated sample, solid and water on, increment by increment.
+      *water, trial.void_pressure, trial.sample_porosity, {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0});
   sim = consolidated;
-  water.begin_undrained(result.calibrated_modulus);
+  water->begin_undrained(result.calibrated_modulus);
   result.time_step_water = sim.time_step();
-  finish_record(measure_record(sim, w, q, ref, &water, 1.0), 0);
+  finish_record(measure_record(sim, w, q, ref, water.get(), 1.0), 0);
+}
+
+void TriaxialTest::State::drained_increment(int k) {
+  increment(k);
+  finish_record(measure_record(sim, w, q, ref, nullptr, 1.0), k);
+}
+
+void TriaxialTest::State::undrained_increment(int k) {
+  increment(k);
+  result.time_step_water = std::min(result.time_step_water, sim.time_step());
+  const TriaxialRecord rec = measure_record(sim, w, q, ref, water.get(), signed_water->sign);
+  finish_record(rec, k);
+  if (k < n_increments)
+    update_water_stiffness(rec);
+}
+
+// Eq. 4.53-4.57: K_w^{n+1} = K_w^n + dK_w with dK_w = 3 V dU' / sum, dU' the pore pressure of
+// the pore-volume change less the one the water elements carry: together, the modulus whose
+// water elements carry the pore-volume pressure on the current contacts.
+void TriaxialTest::State::update_water_stiffness(const TriaxialRecord& rec) {
   const double most_negative = -q.max_negative_modulus_ratio * q.contact_modulus;
-  for (int k = 1; k <= n_increments; ++k) {
-    apply_increment(sim, w, height_after(k), q.steps_per_increment);
-    result.time_step_water = std::min(result.time_step_water, sim.time_step());
-    const TriaxialRecord rec = measure_record(sim, w, q, ref, &water, signed_water.sign);
-    finish_record(rec, k);
-    if (k == n_increments)
-      break;
-    // Eq. 4.53-4.57: K_w^{n+1} = K_w^n + dK_w with dK_w = 3 V dU' / sum, dU' the pore pressure
-    // of the pore-volume change less the one the water elements carry: together, the modulus
-    // whose water elements carry the pore-volume pressure on the current contacts.
-    const double previous = water.virtual_modulus();
-    double modulus = 0.0;
-    if (rec.void_pressure != 0.0) {
-      try {
-        modulus = calibrate_virtual_modulus(water, std::abs(rec.void_pressure), rec.sample_porosity,
-                                            {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0});
-      } catch (const InputError&) {
-        // The overlap increments since consolidation do not sum positive: no water stiffness
-        // carries the pressure; keep the last one.
-        ++result.skipped_updates;
-        water.set_virtual_modulus(previous);
-        continue;
-      }
+  const double previous = water->virtual_modulus();
+  double modulus = 0.0;
+  if (rec.void_pressure != 0.0) {
+    try {
+      modulus = calibrate_virtual_modulus(*water, std::abs(rec.void_pressure), rec.sample_porosity,
+                                          {1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0});
+    } catch (const InputError&) {
+      // The overlap increments since consolidation do not sum positive: no water stiffness
+      // carries the pressure; keep the last one.
+      ++result.skipped_updates;
+      water->set_virtual_modulus(previous);
+      return;
     }
-    double signed_modulus = rec.void_pressure < 0.0 ? -modulus : modulus;
-    if (signed_modulus < most_negative) {
-      signed_modulus = most_negative;
-      ++result.clamped_updates;
-    }
-    {
-      const ExtensionEnergyChange work(sim);
-      signed_water.sign = signed_modulus < 0.0 ? -1.0 : 1.0;
-    }
-    water.set_virtual_modulus(std::abs(signed_modulus));
   }
-  return result;
+  double signed_modulus = rec.void_pressure < 0.0 ? -modulus : modulus;
+  if (signed_modulus < most_negative) {
+    signed_modulus = most_negative;
+    ++result.clamped_updates;
+  }
+  {
+    const ExtensionEnergyChange work(sim);
+    signed_water->sign = signed_modulus < 0.0 ? -1.0 : 1.0;
+  }
+  water->set_virtual_modulus(std::abs(signed_modulus));
+}
+
+TriaxialTest::TriaxialTest(const TriaxialTestParameters& q) : s_(std::make_unique<State>(q)) {
+  Simulation& sim = s_->sim;
+  sim.contact().law = ContactLaw::linear;
+  sim.contact().law_name = "linear";
+  sim.contact().contact_modulus = q.contact_modulus;
+  sim.contact().shear_normal_ratio = q.shear_normal_ratio;
+  sim.contact().friction = q.friction;
+  sim.integration().local_damping = q.local_damping;
+  if (q.gravity)
+    sim.integration().gravity = {0.0, 0.0, -9.8};
+  sim.set_threads(q.threads);
+  s_->n_increments = static_cast<int>(std::floor(q.max_axial_strain / q.strain_increment + 1e-9));
+}
+
+TriaxialTest::~TriaxialTest() = default;
+
+void TriaxialTest::prepare() {
+  if (s_->phase != State::Phase::fresh)
+    throw std::logic_error("TriaxialTest::prepare: the sample is prepared already");
+  s_->prepare();
+}
+
+void TriaxialTest::run_loading(const std::function<void(double)>& progress,
+                               const std::function<void()>& after_increment) {
+  State& s = *s_;
+  if (s.phase == State::Phase::fresh)
+    throw std::logic_error("TriaxialTest::run_loading: prepare() first");
+  s.progress = progress;
+  const bool drained = s.q.drainage == TriaxialDrainage::drained;
+  if (s.phase == State::Phase::prepared) {
+    if (drained)
+      s.finish_record(measure_record(s.sim, s.w, s.q, s.ref, nullptr, 1.0), 0);
+    else
+      s.calibrate_undrained();
+    s.phase = State::Phase::loading;
+    s.next = 1;
+    if (after_increment)
+      after_increment();
+  }
+  for (; s.next <= s.n_increments;) {
+    if (drained)
+      s.drained_increment(s.next);
+    else
+      s.undrained_increment(s.next);
+    ++s.next;
+    if (after_increment)
+      after_increment();
+  }
+  s.progress = {};
+}
+
+bool TriaxialTest::prepared() const {
+  return s_->phase != State::Phase::fresh;
+}
+
+bool TriaxialTest::finished() const {
+  return s_->phase == State::Phase::loading && s_->next > s_->n_increments;
+}
+
+long TriaxialTest::loading_steps() const {
+  return s_->loading_steps;
+}
+
+int TriaxialTest::increments() const {
+  return s_->n_increments;
+}
+
+const TriaxialResult& TriaxialTest::result() const {
+  return s_->result;
+}
+
+Simulation& TriaxialTest::simulation() {
+  return s_->sim;
+}
+
+const Simulation& TriaxialTest::simulation() const {
+  return s_->sim;
+}
+
+void TriaxialTest::save_checkpoint(SectionWriter& out) const {
+  const State& s = *s_;
+  if (s.phase == State::Phase::fresh)
+    throw std::logic_error("TriaxialTest: nothing to checkpoint before prepare()");
+  const TriaxialResult& r = s.result;
+  out.write_text("drainage", drainage_name(s.q.drainage));
+  out.write_integers("phase",
+                     {static_cast<std::int64_t>(s.phase), s.n_increments, s.next, s.loading_steps});
+  out.write_integers("walls",
+                     {static_cast<std::int64_t>(s.w.shape), static_cast<std::int64_t>(s.w.first),
+                      static_cast<std::int64_t>(s.w.bottom), static_cast<std::int64_t>(s.w.top),
+                      static_cast<std::int64_t>(s.w.outer), static_cast<std::int64_t>(s.w.inner)});
+  out.write_reals("reference",
+                  {s.ref.height, s.ref.volumes.total, s.ref.volumes.solid, s.ref.sphere_porosity});
+  out.write_integers("counters",
+                     {static_cast<std::int64_t>(r.n_particles), r.consolidation_converged ? 1 : 0,
+                      r.consolidation_steps, r.clamped_updates, r.skipped_updates});
+  out.write_reals("values",
+                  {r.packed_porosity, r.consolidated_porosity, r.wall_stiffness, r.time_step_solid,
+                   r.time_step_water, r.calibration_pressure, r.calibrated_modulus,
+                   r.max_lateral_stress_error, r.max_abs_volumetric_strain});
+  std::vector<double> records;
+  records.reserve(kRecordFields * r.records.size());
+  for (const TriaxialRecord& rec : r.records) {
+    const auto v = record_values(rec);
+    records.insert(records.end(), v.begin(), v.end());
+  }
+  out.write_reals("records", records);
+  out.write_real("water sign", s.signed_water ? s.signed_water->sign : 1.0);
+  out.write_integer("water elements on", s.water ? 1 : 0);
+  if (s.water)
+    s.water->save_checkpoint(*out.subsection(s.water->checkpoint_section()));
+}
+
+void TriaxialTest::load_checkpoint(const SectionReader& in) {
+  State& s = *s_;
+  const std::string drainage = in.read_text("drainage");
+  if (drainage != drainage_name(s.q.drainage))
+    throw CheckpointError(in.where() + ": the checkpoint's test is " + drainage + ", this case's " +
+                          drainage_name(s.q.drainage) + " (SDP triaxial/drainage)");
+  const auto phase = in.read_integers("phase", 4);
+  if (phase[1] != s.n_increments)
+    throw CheckpointError(in.where() + ": the checkpoint's test has " + std::to_string(phase[1]) +
+                          " increments, this case's " + std::to_string(s.n_increments) +
+                          " (SDP triaxial/max axial strain over strain increment)");
+  if (phase[0] != static_cast<std::int64_t>(State::Phase::prepared) &&
+      phase[0] != static_cast<std::int64_t>(State::Phase::loading))
+    throw CheckpointError(in.where() + "/phase " + std::to_string(phase[0]) +
+                          " is neither prepared (1) nor loading (2)");
+  const auto walls = in.read_integers("walls", 6);
+  const auto ref = in.read_reals("reference", 4);
+  const auto counters = in.read_integers("counters", 5);
+  const auto values = in.read_reals("values", 9);
+  const auto records = in.read_reals("records");
+  if (records.size() % kRecordFields != 0)
+    throw CheckpointError(in.where() + "/records does not hold rows of " +
+                          std::to_string(kRecordFields) + " values");
+  const bool water_on = in.read_integer("water elements on") != 0;
+
+  s.sim.set_contact_extension(nullptr);
+  s.signed_water.reset();
+  s.water.reset();
+  s.phase = static_cast<State::Phase>(phase[0]);
+  s.next = static_cast<int>(phase[2]);
+  s.loading_steps = phase[3];
+  s.w.shape = static_cast<VesselShape>(walls[0]);
+  s.w.first = static_cast<std::size_t>(walls[1]);
+  s.w.bottom = static_cast<std::size_t>(walls[2]);
+  s.w.top = static_cast<std::size_t>(walls[3]);
+  s.w.outer = static_cast<std::size_t>(walls[4]);
+  s.w.inner = static_cast<std::size_t>(walls[5]);
+  s.ref.height = ref[0];
+  s.ref.volumes.total = ref[1];
+  s.ref.volumes.solid = ref[2];
+  s.ref.sphere_porosity = ref[3];
+  TriaxialResult& r = s.result;
+  r = TriaxialResult{};
+  r.n_particles = static_cast<std::size_t>(counters[0]);
+  r.consolidation_converged = counters[1] != 0;
+  r.consolidation_steps = counters[2];
+  r.clamped_updates = counters[3];
+  r.skipped_updates = counters[4];
+  r.packed_porosity = values[0];
+  r.consolidated_porosity = values[1];
+  r.wall_stiffness = values[2];
+  r.time_step_solid = values[3];
+  r.time_step_water = values[4];
+  r.calibration_pressure = values[5];
+  r.calibrated_modulus = values[6];
+  r.max_lateral_stress_error = values[7];
+  r.max_abs_volumetric_strain = values[8];
+  for (std::size_t k = 0; k < records.size(); k += kRecordFields)
+    r.records.push_back(record_of(&records[k]));
+  if (water_on) {
+    // The engine's extension: the signed water elements, as in the uninterrupted run.
+    s.water = std::make_unique<WaterElements>(s.sim);
+    s.water->load_checkpoint(*in.subsection(s.water->checkpoint_section()));
+    s.signed_water = std::make_unique<SignedWaterElements>(*s.water);
+    s.signed_water->sign = in.read_real("water sign");
+    s.sim.set_contact_extension(s.signed_water.get());
+  }
+}
+
+TriaxialResult run_triaxial_test(const TriaxialTestParameters& q,
+                                 const std::function<void(double)>& progress) {
+  TriaxialTest test(q);
+  test.prepare();
+  test.run_loading(progress, {});
+  return test.result();
 }
 
 }  // namespace sandbridge::dem::sdp

@@ -22,13 +22,26 @@
 // so that every contact stays stiff. Recorded: u (Eq. 5.5), q' (Eq. 5.8-5.9), p' (Eq. 5.6), the
 // porosity of two measurement spheres (Fig. 5.8) and the volumetric strain.
 // Compression positive.
+//
+// Checkpoints: TriaxialTest runs the same test in two calls, the preparation and the loading,
+// and between increments its state is the DEM engine (section "dem") and the section
+// "triaxial": the phase, the next increment, the records and counters so far, the reference of
+// the consolidated sample, the water elements and the sign of their stiffness. A test restored
+// from them continues at the next increment as the uninterrupted one (bit for bit on the same
+// thread count).
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "dem/core/checkpointable.h"
 #include "dem/core/parameters.h"
+
+namespace sandbridge::dem {
+class Simulation;
+}
 
 namespace sandbridge::dem::sdp {
 
@@ -118,6 +131,44 @@ struct TriaxialResult {
   /// Largest |sigma_r - sigma_h| / sigma_h over the loading records.
   double max_lateral_stress_error = 0.0;
   double max_abs_volumetric_strain = 0.0;
+};
+
+/// The test in steps a scene can checkpoint between: prepare(), then run_loading(), which calls
+/// `after_increment` wherever the state may be saved (after the undrained calibration and after
+/// every increment, the E_w update done). The sections are simulation() (restore it first) and
+/// the test itself.
+class TriaxialTest final : public Checkpointable {
+ public:
+  explicit TriaxialTest(const TriaxialTestParameters& parameters);
+  ~TriaxialTest() override;
+  TriaxialTest(const TriaxialTest&) = delete;
+  TriaxialTest& operator=(const TriaxialTest&) = delete;
+
+  /// Radius expansion, consolidation, and the loading set-up (servos, reference).
+  void prepare();
+  /// The loading from where the test stands (prepared, or restored) to its end;
+  /// `progress(fraction)` after each record, `after_increment()` where a checkpoint may go.
+  void run_loading(const std::function<void(double)>& progress,
+                   const std::function<void()>& after_increment);
+
+  bool prepared() const;
+  bool finished() const;
+  /// DEM steps of the loading so far (with the undrained solid-only trial): what checkpoints
+  /// count. 0 when prepared.
+  long loading_steps() const;
+  int increments() const;  ///< of the whole test
+  const TriaxialResult& result() const;
+  Simulation& simulation();
+  const Simulation& simulation() const;
+
+  std::string checkpoint_section() const override { return "triaxial"; }
+  void save_checkpoint(SectionWriter& out) const override;
+  /// Needs the Simulation restored first (the water elements attach to its particles).
+  void load_checkpoint(const SectionReader& in) override;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
 };
 
 /// Prepares the sample and runs the test; `progress(fraction)` after each increment when given.
