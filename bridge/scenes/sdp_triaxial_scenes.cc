@@ -2,6 +2,13 @@
 // Tables 5.1-5.3, drained (the calibration curves) or undrained with water elements (Fig. 5.9).
 // Writes the history as CSV, plots the deviator, pore pressure, mean effective stress, volumetric
 // strain, porosity and the stress path against axial strain, and reports the key numbers.
+//
+// Checkpoints (subsection Checkpoint, off by default): the prepared sample once (packing and
+// consolidation, 20 min at full size), then after each strain increment at which an interval of
+// loading steps or seconds has passed; each holds the DEM engine, the test's loop state with
+// the water elements and the records so far, and this scene's section. `sandbridge run --resume
+// DIR` continues at the next increment and, on the same thread count, ends bit-identical to an
+// uninterrupted run.
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -11,9 +18,11 @@
 #include <string>
 
 #include "bridge/input/dem_schema.h"
+#include "bridge/run/checkpointer.h"
 #include "bridge/run/run_context.h"
 #include "bridge/scenes/scene.h"
 #include "dem/core/parameters.h"
+#include "dem/core/simulation.h"
 #include "dem/sdp/triaxial_undrained.h"
 
 namespace sandbridge::bridge {
@@ -26,8 +35,11 @@ dem::ParameterSchema triaxial_schema() {
   return schema;
 }
 
+const char* const kTriaxialSceneName = "sdp-triaxial-undrained";
+
 void declare_triaxial(dealii::ParameterHandler& prm) {
   declare_schema(triaxial_schema(), prm);
+  CheckpointParameters::declare_parameters(prm);
 }
 
 dem::sdp::TriaxialTestParameters read_triaxial(const dealii::ParameterHandler& prm) {
@@ -38,7 +50,39 @@ dem::sdp::TriaxialTestParameters read_triaxial(const dealii::ParameterHandler& p
 
 void check_triaxial(const dealii::ParameterHandler& prm) {
   read_triaxial(prm);
+  CheckpointParameters().parse_parameters(prm);
 }
+
+// The checkpoint's "scene" section, read first: a checkpoint of another scene, or of this one
+// with the other drainage, is refused by name before anything else is restored. It carries the
+// loading's wall-clock seconds of the earlier runs; the records are the test's own section.
+struct TriaxialSceneState : dem::Checkpointable {
+  std::string drainage;          ///< what the case runs; a checkpoint must have been written so
+  double loading_seconds = 0.0;  ///< of the loading, in the runs before this one
+
+  std::string checkpoint_section() const override { return "scene"; }
+
+  void save_checkpoint(dem::SectionWriter& out) const override {
+    out.write_text("scene name", kTriaxialSceneName);
+    out.write_text("drainage", drainage);
+    out.write_real("loading seconds", loading_seconds);
+  }
+
+  void load_checkpoint(const dem::SectionReader& in) override {
+    const std::string scene = in.has("scene name") ? in.read_text("scene name") : "";
+    if (scene != kTriaxialSceneName)
+      throw dem::CheckpointError(
+          in.where() + ": the checkpoint was written by " +
+          (scene.empty() ? std::string("another scene (its scene section has no scene name)")
+                         : "scene '" + scene + "'") +
+          "; this case runs scene '" + kTriaxialSceneName + "', which cannot continue it");
+    const std::string written = in.read_text("drainage");
+    if (written != drainage)
+      throw dem::CheckpointError(in.where() + ": the checkpoint's test is " + written +
+                                 ", this case's " + drainage + " (SDP triaxial/drainage)");
+    loading_seconds = in.read_real("loading seconds");
+  }
+};
 
 const char* kCsv = "triaxial.csv";
 
@@ -175,13 +219,49 @@ void run_triaxial(const dealii::ParameterHandler& prm, RunContext& context) {
               ", consolidated to sigma_v " + dem::format_number(q.vertical_stress * 1e-3) +
               " kPa, sigma_h " + dem::format_number(q.horizontal_stress * 1e-3) + " kPa, to " +
               dem::format_number(100 * q.max_axial_strain) + " % axial strain");
-  auto progress = context.progress("triaxial", "%", 100);
+  CheckpointParameters checkpoint;
+  checkpoint.parse_parameters(prm);
+  Checkpointer checkpointer(context, checkpoint);
+  dem::sdp::TriaxialTest test(q);
+  TriaxialSceneState state;
+  state.drainage = undrained ? "undrained" : "drained";
+  const std::vector<dem::Checkpointable*> sections = {&state, &test.simulation(), &test};
+  const std::vector<const dem::Checkpointable*> saved(sections.begin(), sections.end());
+  if (checkpointer.resuming()) {
+    checkpointer.restore(sections);
+    context.log(
+        "continuing the loading after " +
+        std::to_string(test.result().records.size() > 0 ? test.result().records.size() - 1 : 0) +
+        " of " + std::to_string(test.increments()) + " increments");
+  } else {
+    auto scope = context.timer().scope("preparation");
+    test.prepare();
+    if (checkpoint.enabled())
+      checkpointer.write(0, test.simulation().time(), saved);  // never prepared twice
+  }
+
+  // The loading's wall-clock time over all runs, saved with each checkpoint.
+  const double earlier_seconds = state.loading_seconds;
   const auto t0 = std::chrono::steady_clock::now();
-  const dem::sdp::TriaxialResult r = dem::sdp::run_triaxial_test(
-      q, [&](double fraction) { progress.update(static_cast<long>(100 * fraction)); });
+  const auto seconds_in_this_run = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  auto progress = context.progress("triaxial", "%", 100);
+  test.run_loading([&](double fraction) { progress.update(static_cast<long>(100 * fraction)); },
+                   [&] {
+                     if (!checkpoint.enabled())
+                       return;
+                     state.loading_seconds = earlier_seconds + seconds_in_this_run();
+                     checkpointer.maybe_write(test.loading_steps(), test.simulation().time(),
+                                              saved);
+                   });
   progress.finish();
-  context.timer().add("cycling",
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  context.timer().add("cycling", seconds_in_this_run());
+  if (earlier_seconds > 0.0)
+    context.log("loading: " + dem::format_number(earlier_seconds + seconds_in_this_run()) +
+                " s over all runs, " + dem::format_number(seconds_in_this_run()) +
+                " s in this one");
+  const dem::sdp::TriaxialResult& r = test.result();
   context.write_csv(kCsv, history_table(r));
 
   auto& res = context.results();
