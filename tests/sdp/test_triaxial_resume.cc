@@ -1,0 +1,285 @@
+// `sandbridge run --resume` on the sdp-triaxial-undrained scene. The small Syncrude case
+// (656 grains, 500 DEM steps per increment) with increments of 0.2 % instead of 0.05 % (60 to
+// 12 %, the pore pressure negative from about 7 %) runs once without checkpoints; the same case
+// with a checkpoint every 5000 loading steps (ten increments) is killed with SIGKILL just after
+// the checkpoint of the prepared sample, resumed (the preparation is not repeated), killed again
+// after a checkpoint where the water stiffness is negative, and resumed to the end. Its
+// triaxial.csv and summary numbers must equal those of the uninterrupted run bit for bit (same
+// thread count): the undrained calibration, the water elements, the sign of their stiffness and
+// the E_w update of Eq. 4.53-4.57 all continue exactly. The drained test (Table 5.1 stresses),
+// killed once inside its loading, likewise. And the refusals: a checkpoint whose scene section is
+// another scene's, or this scene's with the other drainage, is refused with the mismatch named.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "bridge/run/checkpointer.h"
+#include "cli_runner.h"
+#include "dem/io/checkpoint_file.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using sandbridge::testing::run_cli;
+using sandbridge::testing::slurp;
+using Result = sandbridge::testing::CliResult;
+
+constexpr long kStepsPerIncrement = 500;                    // the small case's
+constexpr double kStrainIncrement = 0.002;                  // 4 x the case's 0.05 %
+constexpr int kIncrements = 60;                             // to the case's 12 %
+constexpr long kCheckpointSteps = 10 * kStepsPerIncrement;  // every ten increments
+// The second kill falls after the checkpoint past this step: increment 39 (7.8 %) or later,
+// where u and the water stiffness are negative.
+constexpr long kSecondKillAfter = 15000;
+
+std::vector<std::string> case_arguments(bool checkpoints, std::vector<std::string> sets = {}) {
+  std::vector<std::string> args = {
+      "run",
+      std::string(SANDBRIDGE_SOURCE_DIR) +
+          "/cases/sdp-triaxial-syncrude/sdp-triaxial-syncrude-small.prm",
+      "--quiet"};
+  sets.insert(sets.begin(), "SDP triaxial/strain increment=" + std::to_string(kStrainIncrement));
+  if (checkpoints)
+    sets.push_back("Checkpoint/interval steps=" + std::to_string(kCheckpointSteps));
+  for (const auto& s : sets) {
+    args.push_back("--set");
+    args.push_back(s);
+  }
+  return args;
+}
+
+// The drained calibration test of Table 5.1 on the same small sample.
+std::vector<std::string> drained_arguments(bool checkpoints) {
+  return case_arguments(checkpoints,
+                        {"SDP triaxial/drainage=drained", "SDP triaxial/vertical stress=5.4e5",
+                         "SDP triaxial/horizontal stress=2.7e5"});
+}
+
+std::string shell_words(const std::vector<std::string>& args) {
+  std::string line;
+  for (const auto& a : args)
+    line += (line.empty() ? "'" : " '") + a + "'";
+  return line;
+}
+
+// Starts sandbridge without a shell so that the test holds its process id.
+pid_t start_cli(const std::vector<std::string>& arguments) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen("/dev/null", "w", stdout);
+    std::freopen("/dev/null", "w", stderr);
+    std::vector<char*> argv;
+    argv.push_back(const_cast<char*>(SANDBRIDGE_EXECUTABLE));
+    for (const auto& a : arguments)
+      argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(SANDBRIDGE_EXECUTABLE, argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// Step of the newest complete checkpoint in run_dir (from its name), -1 when there is none.
+long newest_step(const fs::path& run_dir) {
+  const fs::path file = sandbridge::bridge::newest_checkpoint(run_dir);
+  if (file.empty())
+    return -1;
+  return std::stol(file.filename().string().substr(std::strlen("checkpoint_"), 12));
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Starts `arguments`, waits until the run has a checkpoint past `after_step`, kills it with
+// SIGKILL and returns the newest checkpoint's step then.
+long kill_after_checkpoint(const std::vector<std::string>& arguments, const fs::path& dir,
+                           long after_step) {
+  const pid_t pid = start_cli(arguments);
+  EXPECT_GT(pid, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (newest_step(dir) <= after_step && seconds_since(t0) < 60.0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  int status = 0;
+  EXPECT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the run ended before it could be killed";
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_FALSE(fs::exists(dir / "summary.json"));
+  return newest_step(dir);
+}
+
+nlohmann::json numbers_of(const fs::path& run) {
+  return nlohmann::json::parse(slurp(run / "summary.json"))["results"];
+}
+
+// triaxial.csv and the summary numbers (it holds no timings), bit for bit.
+void expect_same_outputs(const fs::path& straight, const fs::path& killed) {
+  const nlohmann::json ra = numbers_of(straight), rb = numbers_of(killed);
+  EXPECT_EQ(ra, rb) << ra.dump(1) << "\n" << rb.dump(1);
+  const std::string table = slurp(straight / "triaxial.csv");
+  EXPECT_EQ(table, slurp(killed / "triaxial.csv"));
+  // One row per increment and the consolidated state, under a header.
+  EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), kIncrements + 2);
+}
+
+// The signed virtual water modulus of triaxial.csv after increment k (its last column but one).
+double modulus_after(const fs::path& run, int k) {
+  std::istringstream in(slurp(run / "triaxial.csv"));
+  std::string line;
+  for (int row = 0; row <= k + 1; ++row)
+    std::getline(in, line);
+  std::vector<std::string> cells;
+  std::istringstream cut(line);
+  for (std::string cell; std::getline(cut, cell, ',');)
+    cells.push_back(cell);
+  return cells.size() >= 2 ? std::stod(cells[cells.size() - 2]) : 0.0;
+}
+
+class TriaxialResume : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // The plots are not what is tested here; an empty plotting script saves seconds per run.
+    const fs::path no_plot = fs::temp_directory_path() / "sandbridge-triaxial-resume-no-plot.py";
+    std::ofstream(no_plot) << "\n";
+    ::setenv("SANDBRIDGE_PLOT_SCRIPT", no_plot.c_str(), 1);
+    dir_ = fs::temp_directory_path() /
+           ("sandbridge-triaxial-resume-" +
+            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+            std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(TriaxialResume, UndrainedKilledTwiceResumesBitIdentically) {
+  const fs::path straight = dir_ / "straight", killed = dir_ / "killed";
+  auto t0 = std::chrono::steady_clock::now();
+  const Result a = run_cli(shell_words(case_arguments(false)) + " --output " + straight.string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const double straight_seconds = seconds_since(t0);
+  EXPECT_FALSE(fs::exists(straight / "checkpoints"));  // off by default
+
+  // Killed just after the checkpoint of the prepared sample (step 0), resumed from it, killed
+  // again after a checkpoint inside the loading, resumed from that one to the end.
+  auto args = case_arguments(true);
+  args.insert(args.end(), {"--output", killed.string()});
+  const long first = kill_after_checkpoint(args, killed, -1);
+  EXPECT_EQ(first, 0) << "the first kill should fall before the second checkpoint";
+  const long second = kill_after_checkpoint({"run", "--resume", killed.string(), "--quiet"}, killed,
+                                            kSecondKillAfter);
+  EXPECT_GT(second, kSecondKillAfter);
+  // The loading steps count the solid-only trial increment: (increments + 1) x 500 in all.
+  EXPECT_LT(second, (kIncrements + 1) * kStepsPerIncrement);
+  EXPECT_EQ(second % kCheckpointSteps, 0);
+  t0 = std::chrono::steady_clock::now();
+  const Result b = run_cli("run --resume " + killed.string() + " --quiet");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  std::printf(
+      "uninterrupted run %.2f s; killed at checkpoints of steps %ld and %ld; the last "
+      "resumed run %.2f s\n",
+      straight_seconds, first, second, seconds_since(t0));
+  const std::string log = slurp(killed / "log.txt");
+  EXPECT_NE(log.find("at step " + std::to_string(second) + "\n"), std::string::npos) << log;
+  const int increments_done = static_cast<int>(second / kStepsPerIncrement) - 1;
+  EXPECT_NE(log.find("continuing the loading after " + std::to_string(increments_done) + " of " +
+                     std::to_string(kIncrements) + " increments"),
+            std::string::npos)
+      << log;
+
+  expect_same_outputs(straight, killed);
+  // The resumed run continued with a negative water stiffness (the sign is restored).
+  EXPECT_LT(modulus_after(straight, increments_done), 0.0);
+  const nlohmann::json r = numbers_of(straight);
+  EXPECT_EQ(r["drainage"], "undrained");
+  EXPECT_LT(r["final_pore_pressure_Pa"].get<double>(), 0.0);
+  EXPECT_GT(r["calibrated_virtual_water_modulus_Pa"].get<double>(), 0.0);
+  EXPECT_GT(r["max_pore_pressure_Pa"].get<double>(), 0.0);  // the water elements are exercised
+}
+
+TEST_F(TriaxialResume, DrainedKilledInsideTheLoadingResumesBitIdentically) {
+  const fs::path straight = dir_ / "straight", killed = dir_ / "killed";
+  const Result a =
+      run_cli(shell_words(drained_arguments(false)) + " --output " + straight.string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  auto args = drained_arguments(true);
+  args.insert(args.end(), {"--output", killed.string()});
+  const long step = kill_after_checkpoint(args, killed, 0);
+  EXPECT_GT(step, 0);
+  EXPECT_LT(step, kIncrements * kStepsPerIncrement);
+  const Result b = run_cli("run --resume " + killed.string() + " --quiet");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  std::printf("drained test killed at the checkpoint of step %ld\n", step);
+  expect_same_outputs(straight, killed);
+  EXPECT_EQ(numbers_of(straight)["drainage"], "drained");
+}
+
+// A scene section written to order, standing in for what another scene, or this one with the
+// other drainage, leaves in a checkpoint.
+struct ForeignScene : sandbridge::dem::Checkpointable {
+  std::string scene_name;  ///< empty: none written
+  std::string drainage;    ///< empty: none written
+  std::string checkpoint_section() const override { return "scene"; }
+  void save_checkpoint(sandbridge::dem::SectionWriter& out) const override {
+    if (!scene_name.empty())
+      out.write_text("scene name", scene_name);
+    if (!drainage.empty())
+      out.write_text("drainage", drainage);
+    out.write_real("loading seconds", 0.0);
+  }
+  void load_checkpoint(const sandbridge::dem::SectionReader&) override {}
+};
+
+ForeignScene foreign(std::string scene_name, std::string drainage = "") {
+  ForeignScene s;
+  s.scene_name = std::move(scene_name);
+  s.drainage = std::move(drainage);
+  return s;
+}
+
+TEST_F(TriaxialResume, RefusesACheckpointOfAnotherSceneOrDrainageNamingTheMismatch) {
+  // Two increments with a checkpoint after each: a real header (versions, parameters) to forge
+  // from.
+  const fs::path run = dir_ / "run";
+  const Result a = run_cli(shell_words(case_arguments(false, {"Checkpoint/interval steps=1"})) +
+                           " --set 'SDP triaxial/max axial strain=0.004' --output " + run.string());
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const fs::path checkpoint = sandbridge::bridge::newest_checkpoint(run);
+  ASSERT_FALSE(checkpoint.empty());
+  const sandbridge::dem::CheckpointHeader header =
+      sandbridge::dem::read_checkpoint_header(checkpoint);
+
+  const auto refused = [&](const std::string& name, const ForeignScene& scene,
+                           const std::vector<std::string>& fragments) {
+    const fs::path d = dir_ / name;
+    fs::create_directories(d / "checkpoints");
+    std::ofstream(d / "parameters.prm") << header.parameters;
+    sandbridge::dem::write_checkpoint(d / "checkpoints" / checkpoint.filename(), header, {&scene});
+    const Result r = run_cli("run --resume " + d.string() + " --quiet");
+    EXPECT_NE(r.exit_code, 0) << r.output;
+    for (const auto& f : fragments)
+      EXPECT_NE(r.output.find(f), std::string::npos) << name << ": " << r.output;
+  };
+  refused("unnamed", foreign(""),
+          {"written by another scene", "this case runs scene 'sdp-triaxial-undrained'"});
+  refused("sanding", foreign("spf-sanding"),
+          {"written by scene 'spf-sanding'", "cannot continue it"});
+  refused("drained", foreign("sdp-triaxial-undrained", "drained"),
+          {"the checkpoint's test is drained, this case's undrained", "SDP triaxial/drainage"});
+}
+
+}  // namespace
