@@ -229,10 +229,9 @@ void run_triaxial(const dealii::ParameterHandler& prm, RunContext& context) {
   const std::vector<const dem::Checkpointable*> saved(sections.begin(), sections.end());
   if (checkpointer.resuming()) {
     checkpointer.restore(sections);
-    context.log(
-        "continuing the loading after " +
-        std::to_string(test.result().records.size() > 0 ? test.result().records.size() - 1 : 0) +
-        " of " + std::to_string(test.increments()) + " increments");
+    const std::size_t records = test.result().records.size();  // the first: consolidated
+    context.log("continuing the loading after " + std::to_string(records > 0 ? records - 1 : 0) +
+                " of " + std::to_string(test.increments()) + " increments");
   } else {
     auto scope = context.timer().scope("preparation");
     test.prepare();

@@ -529,7 +529,7 @@ void TriaxialTest::run_loading(const std::function<void(double)>& progress,
     if (after_increment)
       after_increment();
   }
-  for (; s.next <= s.n_increments;) {
+  while (s.next <= s.n_increments) {
     if (drained)
       s.drained_increment(s.next);
     else
@@ -539,10 +539,6 @@ void TriaxialTest::run_loading(const std::function<void(double)>& progress,
       after_increment();
   }
   s.progress = {};
-}
-
-bool TriaxialTest::prepared() const {
-  return s_->phase != State::Phase::fresh;
 }
 
 bool TriaxialTest::finished() const {

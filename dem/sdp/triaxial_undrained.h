@@ -151,7 +151,6 @@ class TriaxialTest final : public Checkpointable {
   void run_loading(const std::function<void(double)>& progress,
                    const std::function<void()>& after_increment);
 
-  bool prepared() const;
   bool finished() const;
   /// DEM steps of the loading so far (with the undrained solid-only trial): what checkpoints
   /// count. 0 when prepared.
