@@ -22,7 +22,9 @@ void CheckpointParameters::declare_parameters(dealii::ParameterHandler& prm) {
                     "Steps between checkpoints of the full state (sandbridge run --resume DIR "
                     "continues from the newest); 0 means not by steps. Checked where the scene "
                     "checks convergence (every 100 steps in the DEM scenes; after each coupling "
-                    "iteration in spf-sanding, counting its DEM steps from the dry state).");
+                    "iteration in spf-sanding, counting its DEM steps from the dry state; after "
+                    "each strain increment in sdp-triaxial-undrained, counting the loading steps "
+                    "from the consolidated state, the undrained trial included). Units: 1.");
   prm.declare_entry("interval seconds", "0", dealii::Patterns::Double(0.0),
                     "Wall-clock seconds between checkpoints; 0 means not by time. Units: s");
   prm.leave_subsection();

@@ -27,12 +27,17 @@
 #include "bridge/run/checkpointer.h"
 #include "cli_runner.h"
 #include "dem/io/checkpoint_file.h"
+#include "kill_and_resume.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+using sandbridge::testing::kill_after_checkpoint;
+using sandbridge::testing::newest_step;
 using sandbridge::testing::run_cli;
+using sandbridge::testing::seconds_since;
+using sandbridge::testing::shell_words;
 using sandbridge::testing::slurp;
 using Result = sandbridge::testing::CliResult;
 
@@ -65,60 +70,6 @@ std::vector<std::string> drained_arguments(bool checkpoints) {
   return case_arguments(checkpoints,
                         {"SDP triaxial/drainage=drained", "SDP triaxial/vertical stress=5.4e5",
                          "SDP triaxial/horizontal stress=2.7e5"});
-}
-
-std::string shell_words(const std::vector<std::string>& args) {
-  std::string line;
-  for (const auto& a : args)
-    line += (line.empty() ? "'" : " '") + a + "'";
-  return line;
-}
-
-// Starts sandbridge without a shell so that the test holds its process id.
-pid_t start_cli(const std::vector<std::string>& arguments) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
-    std::vector<char*> argv;
-    argv.push_back(const_cast<char*>(SANDBRIDGE_EXECUTABLE));
-    for (const auto& a : arguments)
-      argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(SANDBRIDGE_EXECUTABLE, argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-// Step of the newest complete checkpoint in run_dir (from its name), -1 when there is none.
-long newest_step(const fs::path& run_dir) {
-  const fs::path file = sandbridge::bridge::newest_checkpoint(run_dir);
-  if (file.empty())
-    return -1;
-  return std::stol(file.filename().string().substr(std::strlen("checkpoint_"), 12));
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
-// Starts `arguments`, waits until the run has a checkpoint past `after_step`, kills it with
-// SIGKILL and returns the newest checkpoint's step then.
-long kill_after_checkpoint(const std::vector<std::string>& arguments, const fs::path& dir,
-                           long after_step) {
-  const pid_t pid = start_cli(arguments);
-  EXPECT_GT(pid, 0);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (newest_step(dir) <= after_step && seconds_since(t0) < 60.0)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  int status = 0;
-  EXPECT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the run ended before it could be killed";
-  ::kill(pid, SIGKILL);
-  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
-  EXPECT_FALSE(fs::exists(dir / "summary.json"));
-  return newest_step(dir);
 }
 
 nlohmann::json numbers_of(const fs::path& run) {

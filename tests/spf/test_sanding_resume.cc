@@ -27,15 +27,18 @@
 #include "cli_runner.h"
 #include "dem/io/checkpoint_file.h"
 #include "dem/io/particle_snapshot.h"
+#include "kill_and_resume.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
+using sandbridge::testing::kill_after_checkpoint;
+using sandbridge::testing::newest_step;
 using sandbridge::testing::run_cli;
 using sandbridge::testing::seconds_since;
+using sandbridge::testing::shell_words;
 using sandbridge::testing::slurp;
-using sandbridge::testing::start_cli;
 using Result = sandbridge::testing::CliResult;
 
 constexpr long kStepsPerIteration = 500;
@@ -80,39 +83,6 @@ std::vector<std::string> schedule_arguments(bool checkpoints) {
                     "5e6 5e6 1.5e6 0.0004",
                     "Loading schedule/minimum hold=0.0002", "Loading schedule/rate window=0.0001"},
                    checkpoints);
-}
-
-std::string shell_words(const std::vector<std::string>& args) {
-  std::string line;
-  for (const auto& a : args)
-    line += (line.empty() ? "'" : " '") + a + "'";
-  return line;
-}
-
-// Step of the newest complete checkpoint in run_dir (from its name), -1 when there is none.
-long newest_step(const fs::path& run_dir) {
-  const fs::path file = sandbridge::bridge::newest_checkpoint(run_dir);
-  if (file.empty())
-    return -1;
-  return std::stol(file.filename().string().substr(std::strlen("checkpoint_"), 12));
-}
-
-// Starts `arguments`, waits until the run has a checkpoint past `after_step`, kills it with
-// SIGKILL and returns the newest checkpoint's step then.
-long kill_after_checkpoint(const std::vector<std::string>& arguments, const fs::path& dir,
-                           long after_step) {
-  const pid_t pid = start_cli(arguments);
-  EXPECT_GT(pid, 0);
-  const auto t0 = std::chrono::steady_clock::now();
-  while (newest_step(dir) <= after_step && seconds_since(t0) < 60.0)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  int status = 0;
-  EXPECT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the run ended before it could be killed";
-  ::kill(pid, SIGKILL);
-  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
-  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
-  EXPECT_FALSE(fs::exists(dir / "summary.json"));
-  return newest_step(dir);
 }
 
 // Summary results without the wall-clock timings, which no two runs share.

@@ -1,0 +1,54 @@
+#pragma once
+// The kill-and-resume tests' common steps: start a run, wait for a checkpoint past a step,
+// SIGKILL it, and read which checkpoint survived.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bridge/run/checkpointer.h"
+#include "cli_runner.h"
+
+namespace sandbridge::testing {
+
+/// The arguments as one shell line, each in single quotes.
+inline std::string shell_words(const std::vector<std::string>& args) {
+  std::string line;
+  for (const auto& a : args)
+    line += (line.empty() ? "'" : " '") + a + "'";
+  return line;
+}
+
+/// Step of the newest complete checkpoint in run_dir (from its name), -1 when there is none.
+inline long newest_step(const std::filesystem::path& run_dir) {
+  const std::filesystem::path file = sandbridge::bridge::newest_checkpoint(run_dir);
+  if (file.empty())
+    return -1;
+  return std::stol(file.filename().string().substr(std::strlen("checkpoint_"), 12));
+}
+
+/// Starts `arguments`, waits until the run in `dir` has a checkpoint past `after_step`, kills
+/// it with SIGKILL and returns the newest checkpoint's step then.
+inline long kill_after_checkpoint(const std::vector<std::string>& arguments,
+                                  const std::filesystem::path& dir, long after_step) {
+  const pid_t pid = start_cli(arguments);
+  EXPECT_GT(pid, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (newest_step(dir) <= after_step && seconds_since(t0) < 60.0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  int status = 0;
+  EXPECT_EQ(::waitpid(pid, &status, WNOHANG), 0) << "the run ended before it could be killed";
+  ::kill(pid, SIGKILL);
+  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL);
+  EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
+  return newest_step(dir);
+}
+
+}  // namespace sandbridge::testing
