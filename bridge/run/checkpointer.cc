@@ -82,15 +82,19 @@ long Checkpointer::restore(const std::vector<dem::Checkpointable*>& sections) {
   return last_step_;
 }
 
-bool Checkpointer::maybe_write(long step, double time,
-                               const std::vector<const dem::Checkpointable*>& sections) {
+bool Checkpointer::due(long step) const {
   const bool by_steps =
       parameters_.interval_steps > 0 && step - last_step_ >= parameters_.interval_steps;
   const bool by_time =
       parameters_.interval_seconds > 0.0 &&
       std::chrono::duration<double>(std::chrono::steady_clock::now() - last_time_).count() >=
           parameters_.interval_seconds;
-  if (!by_steps && !by_time)
+  return by_steps || by_time;
+}
+
+bool Checkpointer::maybe_write(long step, double time,
+                               const std::vector<const dem::Checkpointable*>& sections) {
+  if (!due(step))
     return false;
   write(step, time, sections);
   return true;

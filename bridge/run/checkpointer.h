@@ -48,6 +48,8 @@ class Checkpointer {
   /// Writes a checkpoint when an interval has passed since the last one (or since the start);
   /// returns whether it wrote. Call where the sections hold everything needed to continue.
   bool maybe_write(long step, double time, const std::vector<const dem::Checkpointable*>& sections);
+  /// Whether an interval has passed, so that maybe_write(step, ...) would write now.
+  bool due(long step) const;
   /// Writes a checkpoint now and removes the older ones.
   void write(long step, double time, const std::vector<const dem::Checkpointable*>& sections);
 

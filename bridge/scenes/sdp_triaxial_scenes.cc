@@ -85,6 +85,8 @@ struct TriaxialSceneState : dem::Checkpointable {
 };
 
 const char* kCsv = "triaxial.csv";
+/// Wall-clock seconds between rewrites of the history during the loading.
+constexpr double kHistorySeconds = 30.0;
 
 CsvTable history_table(const dem::sdp::TriaxialResult& r) {
   CsvTable table;
@@ -245,14 +247,28 @@ void run_triaxial(const dealii::ParameterHandler& prm, RunContext& context) {
   const auto seconds_in_this_run = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
+  // The history so far is rewritten with every checkpoint and at least every 30 s, so that a
+  // long run can be followed (and a killed one leaves its curve up to its last checkpoint).
+  auto history_written = std::chrono::steady_clock::now();
+  const auto write_history = [&] {
+    context.write_csv(kCsv, history_table(test.result()));
+    history_written = std::chrono::steady_clock::now();
+  };
   auto progress = context.progress("triaxial", "%", 100);
   test.run_loading([&](double fraction) { progress.update(static_cast<long>(100 * fraction)); },
                    [&] {
-                     if (!checkpoint.enabled())
-                       return;
-                     state.loading_seconds = earlier_seconds + seconds_in_this_run();
-                     checkpointer.maybe_write(test.loading_steps(), test.simulation().time(),
-                                              saved);
+                     // The history goes first, so that it is on disk with every checkpoint.
+                     const long step = test.loading_steps();
+                     const bool checkpoint_due = checkpoint.enabled() && checkpointer.due(step);
+                     const double since = std::chrono::duration<double>(
+                                              std::chrono::steady_clock::now() - history_written)
+                                              .count();
+                     if (checkpoint_due || since >= kHistorySeconds)
+                       write_history();
+                     if (checkpoint_due) {
+                       state.loading_seconds = earlier_seconds + seconds_in_this_run();
+                       checkpointer.write(step, test.simulation().time(), saved);
+                     }
                    });
   progress.finish();
   context.timer().add("cycling", seconds_in_this_run());
@@ -261,7 +277,7 @@ void run_triaxial(const dealii::ParameterHandler& prm, RunContext& context) {
                 " s over all runs, " + dem::format_number(seconds_in_this_run()) +
                 " s in this one");
   const dem::sdp::TriaxialResult& r = test.result();
-  context.write_csv(kCsv, history_table(r));
+  write_history();
 
   auto& res = context.results();
   res["drainage"] = undrained ? "undrained" : "drained";

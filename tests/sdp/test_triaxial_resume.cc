@@ -137,6 +137,12 @@ TEST_F(TriaxialResume, UndrainedKilledTwiceResumesBitIdentically) {
   // The loading steps count the solid-only trial increment: (increments + 1) x 500 in all.
   EXPECT_LT(second, (kIncrements + 1) * kStepsPerIncrement);
   EXPECT_EQ(second % kCheckpointSteps, 0);
+  // The killed run left its history up to that checkpoint: the straight run's first rows.
+  const int done_at_kill = static_cast<int>(second / kStepsPerIncrement) - 1;
+  const std::string partial = slurp(killed / "triaxial.csv");
+  const std::string full = slurp(straight / "triaxial.csv");
+  EXPECT_EQ(std::count(partial.begin(), partial.end(), '\n'), done_at_kill + 2);
+  EXPECT_EQ(full.compare(0, partial.size(), partial), 0) << "not a prefix of the straight run's";
   t0 = std::chrono::steady_clock::now();
   const Result b = run_cli("run --resume " + killed.string() + " --quiet");
   ASSERT_EQ(b.exit_code, 0) << b.output;
