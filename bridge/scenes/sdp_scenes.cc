@@ -1,6 +1,12 @@
 // SDP scenes (thesis chapter 4): isotropic undrained compression of a box sample against
 // Skempton's B, and the oedometer consolidation with prescribed Terzaghi targets. Each writes
 // its history as CSV, plots it beside the closed form, and reports the errors.
+//
+// The oedometer checkpoints (subsection Checkpoint, off by default) with the prescribed Terzaghi
+// targets: once after the preparation (seated sample, drained increment, calibration, undrained
+// load), then after each time factor at which an interval of DEM steps or seconds has passed;
+// `sandbridge run --resume DIR` continues at the next time factor and ends with the outputs of
+// an uninterrupted run.
 
 #include <deal.II/base/parameter_handler.h>
 
@@ -9,6 +15,7 @@
 #include <string>
 
 #include "bridge/input/dem_schema.h"
+#include "bridge/run/checkpointer.h"
 #include "bridge/run/run_context.h"
 #include "bridge/scenes/scene.h"
 #include "dem/core/parameters.h"
@@ -132,8 +139,11 @@ dem::ParameterSchema oedometer_schema() {
   return schema;
 }
 
+const char* const kOedometerSceneName = "sdp-oedometer";
+
 void declare_oedometer(dealii::ParameterHandler& prm) {
   declare_schema(oedometer_schema(), prm);
+  CheckpointParameters::declare_parameters(prm);
 }
 
 dem::sdp::OedometerParameters read_oedometer(const dealii::ParameterHandler& prm) {
@@ -143,8 +153,39 @@ dem::sdp::OedometerParameters read_oedometer(const dealii::ParameterHandler& prm
 }
 
 void check_oedometer(const dealii::ParameterHandler& prm) {
-  read_oedometer(prm);
+  const dem::sdp::OedometerParameters q = read_oedometer(prm);
+  CheckpointParameters checkpoint;
+  checkpoint.parse_parameters(prm);
+  if (checkpoint.enabled())
+    dem::sdp::check_oedometer_checkpoints(q);
 }
+
+// The checkpoint's "scene" section, read first: a checkpoint of another scene, or of this one
+// with the other packing, is refused by name before anything else is restored.
+struct OedometerSceneState : dem::Checkpointable {
+  std::string packing;  ///< what the case runs; a checkpoint must have been written so
+
+  std::string checkpoint_section() const override { return "scene"; }
+
+  void save_checkpoint(dem::SectionWriter& out) const override {
+    out.write_text("scene name", kOedometerSceneName);
+    out.write_text("packing", packing);
+  }
+
+  void load_checkpoint(const dem::SectionReader& in) override {
+    const std::string scene = in.has("scene name") ? in.read_text("scene name") : "";
+    if (scene != kOedometerSceneName)
+      throw dem::CheckpointError(
+          in.where() + ": the checkpoint was written by " +
+          (scene.empty() ? std::string("another scene (its scene section has no scene name)")
+                         : "scene '" + scene + "'") +
+          "; this case runs scene '" + kOedometerSceneName + "', which cannot continue it");
+    const std::string written = in.read_text("packing");
+    if (written != packing)
+      throw dem::CheckpointError(in.where() + ": the checkpoint's packing is " + written +
+                                 ", this case's " + packing + " (Oedometer/packing)");
+  }
+};
 
 void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& context) {
   const dem::sdp::OedometerParameters q = read_oedometer(prm);
@@ -154,12 +195,36 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
                    : std::to_string(q.nx) + " x " + std::to_string(q.ny) + " x " +
                          std::to_string(q.n_layers) + " simple cubic spheres") +
               ", dissipation " + q.dissipation + ", targets " + q.targets);
+  CheckpointParameters checkpoint;
+  checkpoint.parse_parameters(prm);
+  Checkpointer checkpointer(context, checkpoint);
+  OedometerSceneState scene;
+  scene.packing = q.packing;
+  dem::sdp::OedometerCheckpoints hooks;
+  if (checkpointer.resuming())
+    hooks.restore = [&](const std::vector<dem::Checkpointable*>& sections) {
+      std::vector<dem::Checkpointable*> all{&scene};
+      all.insert(all.end(), sections.begin(), sections.end());
+      checkpointer.restore(all);
+    };
+  if (checkpoint.enabled())
+    hooks.save = [&](bool preparation, long steps, double time,
+                     const std::vector<const dem::Checkpointable*>& sections) {
+      std::vector<const dem::Checkpointable*> all{&scene};
+      all.insert(all.end(), sections.begin(), sections.end());
+      if (preparation)
+        checkpointer.write(steps, time, all);  // never prepared twice
+      else
+        checkpointer.maybe_write(steps, time, all);
+    };
   auto progress = context.progress("oedometer", "%", 100);
   const auto t0 = std::chrono::steady_clock::now();
-  const dem::sdp::OedometerResult r =
-      dem::sdp::run_oedometer(q, [&](const std::string&, double fraction) {
+  const dem::sdp::OedometerResult r = dem::sdp::run_oedometer(
+      q,
+      [&](const std::string&, double fraction) {
         progress.update(static_cast<long>(100 * fraction));
-      });
+      },
+      hooks);
   progress.finish();
   context.timer().add("cycling",
                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <sstream>
 
 #include "dem/core/simulation.h"
@@ -127,7 +128,258 @@ struct LayeredColumn {
   }
 };
 
+// Fields of an OedometerState in the checkpoint, the layer arrays after them.
+constexpr std::size_t kStateScalars = 12;
+
+std::vector<double> result_scalars(const OedometerResult& r) {
+  return {static_cast<double>(r.n_particles),
+          r.expansion_porosity,
+          r.expansion_stress,
+          r.seated_porosity,
+          r.height,
+          r.undrained_settlement,
+          r.drained_settlement,
+          r.volume_compressibility,
+          r.skempton_b,
+          r.initial_pore_pressure,
+          r.initial_pore_pressure_exact,
+          r.consolidation_coefficient,
+          r.final_settlement,
+          r.calibrated_modulus,
+          r.initial_water_stress[0],
+          r.initial_water_stress[1],
+          r.initial_water_stress[2],
+          r.pressure_error,
+          r.settlement_error,
+          r.volume_balance_error,
+          r.converged ? 1.0 : 0.0};
+}
+
+void set_result_scalars(OedometerResult& r, const std::vector<double>& v) {
+  r.n_particles = static_cast<std::size_t>(v[0]);
+  r.expansion_porosity = v[1];
+  r.expansion_stress = v[2];
+  r.seated_porosity = v[3];
+  r.height = v[4];
+  r.undrained_settlement = v[5];
+  r.drained_settlement = v[6];
+  r.volume_compressibility = v[7];
+  r.skempton_b = v[8];
+  r.initial_pore_pressure = v[9];
+  r.initial_pore_pressure_exact = v[10];
+  r.consolidation_coefficient = v[11];
+  r.final_settlement = v[12];
+  r.calibrated_modulus = v[13];
+  r.initial_water_stress = {v[14], v[15], v[16]};
+  r.pressure_error = v[17];
+  r.settlement_error = v[18];
+  r.volume_balance_error = v[19];
+  r.converged = v[20] != 0.0;
+}
+
+/// The run between two time factors, apart from the DEM engine (the section "oedometer"): the
+/// results so far, the wall indices and reference heights, each particle's drainage layer, the
+/// layer betas and, as a subsection, the water elements.
+struct OedometerLoop final : Checkpointable {
+  OedometerLoop(Simulation& simulation, OedometerResult& r, int layers)
+      : sim(simulation), result(r), n_layers(layers) {}
+
+  Simulation& sim;
+  OedometerResult& result;
+  int n_layers;
+  std::unique_ptr<WaterElements> water;
+  std::size_t first = 0;  ///< the box's first wall
+  double area = 0.0;      ///< m^2, the sample's cross-section
+  double z_bottom = 0.0, z_top0 = 0.0;
+  std::vector<int> layer_by_id;
+  std::vector<double> layer_beta;
+
+  std::string checkpoint_section() const override { return "oedometer"; }
+
+  void save_checkpoint(SectionWriter& out) const override {
+    out.write_integer("layers", n_layers);
+    out.write_reals("result", result_scalars(result));
+    out.write_text("porosity message", result.porosity_message);
+    out.write_reals("initial layer pressure", result.initial_layer_pressure);
+    std::vector<double> states;
+    for (const OedometerState& st : result.states) {
+      states.insert(
+          states.end(),
+          {st.time_factor, st.time, st.water_stress[0], st.water_stress[1], st.water_stress[2],
+           st.settlement, st.settlement_exact, static_cast<double>(st.steps),
+           static_cast<double>(st.iterations), static_cast<double>(st.coupling_passes),
+           st.coupled ? 1.0 : 0.0, st.converged ? 1.0 : 0.0});
+      states.insert(states.end(), st.layer_pressure_ratio.begin(), st.layer_pressure_ratio.end());
+      states.insert(states.end(), st.layer_target.begin(), st.layer_target.end());
+    }
+    out.write_integer("states", static_cast<std::int64_t>(result.states.size()));
+    out.write_reals("state values", states);
+    out.write_integers("walls", {static_cast<std::int64_t>(first)});
+    out.write_reals("geometry", {area, z_bottom, z_top0});
+    out.write_integers("layer by id",
+                       std::vector<std::int64_t>(layer_by_id.begin(), layer_by_id.end()));
+    out.write_reals("layer beta", layer_beta);
+    water->save_checkpoint(*out.subsection(water->checkpoint_section()));
+  }
+
+  /// Needs the Simulation restored first (the water elements attach to its particles).
+  void load_checkpoint(const SectionReader& in) override {
+    const auto layers = in.read_integer("layers");
+    if (layers != n_layers)
+      throw CheckpointError(in.where() + ": the checkpoint's sample has " + std::to_string(layers) +
+                            " drainage layers, this case's " + std::to_string(n_layers) +
+                            " (Oedometer/layers)");
+    const auto n = static_cast<std::size_t>(n_layers);
+    set_result_scalars(result, in.read_reals("result", result_scalars(result).size()));
+    result.porosity_message = in.read_text("porosity message");
+    result.initial_layer_pressure = in.read_reals("initial layer pressure", n);
+    const auto n_states = static_cast<std::size_t>(in.read_integer("states"));
+    const std::size_t stride = kStateScalars + 2 * n;
+    const std::vector<double> v = in.read_reals("state values", n_states * stride);
+    result.states.clear();
+    for (std::size_t k = 0; k < n_states; ++k) {
+      const double* x = v.data() + k * stride;
+      OedometerState st;
+      st.time_factor = x[0];
+      st.time = x[1];
+      st.water_stress = {x[2], x[3], x[4]};
+      st.settlement = x[5];
+      st.settlement_exact = x[6];
+      st.steps = static_cast<long>(x[7]);
+      st.iterations = static_cast<int>(x[8]);
+      st.coupling_passes = static_cast<int>(x[9]);
+      st.coupled = x[10] != 0.0;
+      st.converged = x[11] != 0.0;
+      st.layer_pressure_ratio.assign(x + kStateScalars, x + kStateScalars + n);
+      st.layer_target.assign(x + kStateScalars + n, x + stride);
+      result.states.push_back(st);
+    }
+    first = static_cast<std::size_t>(in.read_integers("walls", 1)[0]);
+    const std::vector<double> g = in.read_reals("geometry", 3);
+    area = g[0];
+    z_bottom = g[1];
+    z_top0 = g[2];
+    const auto ids = in.read_integers("layer by id");
+    layer_by_id.assign(ids.begin(), ids.end());
+    layer_beta = in.read_reals("layer beta", n);
+    water = std::make_unique<WaterElements>(sim);
+    water->load_checkpoint(*in.subsection(water->checkpoint_section()));
+    if (first + 6 > sim.walls().size())
+      throw CheckpointError(in.where() + ": the box's walls from " + std::to_string(first) +
+                            " do not fit the restored DEM's " + std::to_string(sim.walls().size()) +
+                            " walls");
+    for (std::size_t i = 0; i < sim.particles().size(); ++i)
+      if (sim.particles().id[i] >= layer_by_id.size())
+        throw CheckpointError(in.where() + "/layer by id has no layer for particle id " +
+                              std::to_string(sim.particles().id[i]));
+  }
+};
+
+/// The sample up to the start of dissipation: built (lattice or grown), seated, the drained
+/// increment (m_v, Eq. 4.60, and the water stiffness, Eq. 4.61), then the undrained load of the
+/// seated sample with the water elements; each particle's drainage layer.
+void prepare_sample(Simulation& sim, const OedometerParameters& q,
+                    const std::array<double, 3>& pressure_weights, OedometerLoop& loop,
+                    const std::function<void(const std::string&, double)>& report) {
+  sim.contact().contact_modulus = q.particle_stiffness / (4.0 * q.radius);  // Eq. 4.31
+  const bool irregular = q.packing == "irregular";
+  // The irregular sample grows with the preparation friction (pack_by_radius_expansion sets it
+  // and restores the one set here) and is seated with the seating friction; the test runs with
+  // `friction`. The grown sample is jammed far above the seating stress, so it swells while its
+  // walls settle to the seating stress (0.39 -> 0.44 in a 21 x 21 x 15 mm box, either way).
+  sim.contact().friction = irregular ? q.seating_friction : q.friction;
+  OedometerResult& result = loop.result;
+  std::size_t first = 0;
+  if (irregular) {
+    const PackingResult packing = grow_irregular_sample(sim, q);
+    first = packing.walls.first;
+    result.expansion_porosity = packing.porosity;
+    result.expansion_stress = packing.mean_wall_stress;
+  } else {
+    CubicLattice lattice;
+    lattice.nx = q.nx;
+    lattice.ny = q.ny;
+    lattice.nz = q.n_layers * q.spheres_per_layer;
+    lattice.radius = q.radius;
+    lattice.density = q.density;
+    first = add_cubic_lattice_in_box(sim, lattice, q.wall_stiffness, 0.0);
+  }
+  sim.setup();
+  result.n_particles = sim.particles().size();
+
+  // Seating under an isotropic load (the grown irregular sample to the thesis's 1 % unbalanced
+  // force), then the lateral and bottom walls are fixed.
+  const ConsolidationResult seat = consolidate_box(
+      sim, first, {q.seating_stress, q.seating_stress, q.seating_stress},
+      irregular ? std::max(0.01, q.stress_tolerance) : q.stress_tolerance,
+      irregular ? std::max(0.01, q.unbalanced_force_tolerance) : q.unbalanced_force_tolerance,
+      q.max_steps);
+  result.converged = seat.converged;
+  sim.contact().friction = q.friction;
+  for (std::size_t k = 0; k < 6; ++k) {
+    sim.walls()[first + k].servo = false;
+    sim.walls()[first + k].velocity = Vec3{};
+  }
+  report("seated", 0.05);
+  loop.water = std::make_unique<WaterElements>(sim);
+  WaterElements& water = *loop.water;
+  water.begin_undrained(0.0);
+  const SampleVolumes seated = box_sample_volumes(sim, first);
+  result.seated_porosity = seated.porosity();
+  if (irregular)
+    result.porosity_message = porosity_check(q, result.seated_porosity);
+  loop.area = seated.total / (sim.walls()[first + 5].point.z - sim.walls()[first + 4].point.z);
+  sim.walls()[first + 5].area = loop.area;
+  const double seated_stress = sim.walls()[first + 5].stress();
+  const Simulation seated_state = sim;
+  const double loaded = q.seating_stress + q.load_increment;
+  loop.first = first;
+
+  // Drained increment: m_v (Eq. 4.60) and the water stiffness from the void change (Eq. 4.61).
+  result.converged = load_through_top(sim, first, loaded, q).converged && result.converged;
+  const SampleVolumes drained = box_sample_volumes(sim, first);
+  result.drained_settlement =
+      seated_state.walls()[first + 5].point.z - sim.walls()[first + 5].point.z;
+  result.volume_compressibility = (seated.total - drained.total) / seated.total /
+                                  (sim.walls()[first + 5].stress() - seated_stress);
+  result.skempton_b =
+      skempton_b(result.seated_porosity, q.water_compressibility, result.volume_compressibility);
+  result.calibrated_modulus = calibrate_virtual_modulus(
+      water, pore_pressure_from_volumes(seated, drained, q.water_compressibility).linear,
+      drained.porosity(), pressure_weights);
+  report("drained increment", 0.15);
+
+  // Undrained loading of the seated sample.
+  sim = seated_state;
+  sim.set_contact_extension(&water);
+  water.begin_undrained(result.calibrated_modulus);
+  result.converged = load_through_top(sim, first, loaded, q).converged && result.converged;
+  const double z_bottom = loop.z_bottom = sim.walls()[first + 4].point.z;
+  const double z_top0 = loop.z_top0 = sim.walls()[first + 5].point.z;
+  result.undrained_settlement = seated_state.walls()[first + 5].point.z - z_top0;
+  result.height = z_top0 - z_bottom;
+  // Each particle keeps the drainage layer its centre is in after the undrained load (Fig. 4.26,
+  // 4.32): by stable id, since the engine renumbers particles spatially.
+  std::vector<int>& layer_by_id = loop.layer_by_id;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    const std::size_t id = sim.particles().id[i];
+    const int l = static_cast<int>((sim.particles().z[i] - z_bottom) / result.height * q.n_layers);
+    layer_by_id.resize(std::max(layer_by_id.size(), id + 1), 0);
+    layer_by_id[id] = std::clamp(l, 0, q.n_layers - 1);
+  }
+  result.initial_pore_pressure_exact =
+      result.skempton_b * (sim.walls()[first + 5].stress() - seated_stress);
+}
+
 }  // namespace
+
+void check_oedometer_checkpoints(const OedometerParameters& q) {
+  if (q.targets == "darcy grid")
+    throw InputError("Oedometer/dissipation targets", q.targets,
+                     "terzaghi when checkpoints are on (the Darcy grid's state between time "
+                     "factors is not checkpointed; set Checkpoint/interval steps and interval "
+                     "seconds to 0 to run it)");
+}
 
 void OedometerParameters::declare_parameters(ParameterSchema& s) {
   s.enter_subsection("Oedometer");
@@ -277,102 +529,35 @@ void OedometerParameters::parse_parameters(const ParameterValues& given) {
 }
 
 OedometerResult run_oedometer(const OedometerParameters& q,
-                              const std::function<void(const std::string&, double)>& progress) {
+                              const std::function<void(const std::string&, double)>& progress,
+                              const OedometerCheckpoints& checkpoints) {
+  if (checkpoints.enabled())
+    check_oedometer_checkpoints(q);
   const auto report = [&](const std::string& stage, double fraction) {
     if (progress)
       progress(stage, fraction);
   };
   Simulation sim;
-  sim.contact().contact_modulus = q.particle_stiffness / (4.0 * q.radius);  // Eq. 4.31
-  const bool irregular = q.packing == "irregular";
-  // The irregular sample grows with the preparation friction (pack_by_radius_expansion sets it
-  // and restores the one set here) and is seated with the seating friction; the test runs with
-  // `friction`. The grown sample is jammed far above the seating stress, so it swells while its
-  // walls settle to the seating stress (0.39 -> 0.44 in a 21 x 21 x 15 mm box, either way).
-  sim.contact().friction = irregular ? q.seating_friction : q.friction;
   OedometerResult result;
-  std::size_t first = 0;
-  if (irregular) {
-    const PackingResult packing = grow_irregular_sample(sim, q);
-    first = packing.walls.first;
-    result.expansion_porosity = packing.porosity;
-    result.expansion_stress = packing.mean_wall_stress;
-  } else {
-    CubicLattice lattice;
-    lattice.nx = q.nx;
-    lattice.ny = q.ny;
-    lattice.nz = q.n_layers * q.spheres_per_layer;
-    lattice.radius = q.radius;
-    lattice.density = q.density;
-    first = add_cubic_lattice_in_box(sim, lattice, q.wall_stiffness, 0.0);
-  }
-  sim.setup();
-  result.n_particles = sim.particles().size();
+  OedometerLoop loop(sim, result, q.n_layers);
+  const bool irregular = q.packing == "irregular";
   // Pore pressure: the vertical water stress in the lattice (only its vertical contacts carry
   // force), the mean of Eq. 5.1 in the irregular packing.
   const std::array<double, 3> pressure_weights =
       irregular ? std::array<double, 3>{1.0 / 3.0, 1.0 / 3.0, 1.0 / 3.0}
                 : std::array<double, 3>{0.0, 0.0, 1.0};
-
-  // Seating under an isotropic load (the grown irregular sample to the thesis's 1 % unbalanced
-  // force), then the lateral and bottom walls are fixed.
-  const ConsolidationResult seat = consolidate_box(
-      sim, first, {q.seating_stress, q.seating_stress, q.seating_stress},
-      irregular ? std::max(0.01, q.stress_tolerance) : q.stress_tolerance,
-      irregular ? std::max(0.01, q.unbalanced_force_tolerance) : q.unbalanced_force_tolerance,
-      q.max_steps);
-  result.converged = seat.converged;
-  sim.contact().friction = q.friction;
-  for (std::size_t k = 0; k < 6; ++k) {
-    sim.walls()[first + k].servo = false;
-    sim.walls()[first + k].velocity = Vec3{};
-  }
-  report("seated", 0.05);
-  WaterElements water(sim);
-  water.begin_undrained(0.0);
-  const SampleVolumes seated = box_sample_volumes(sim, first);
-  result.seated_porosity = seated.porosity();
-  if (irregular)
-    result.porosity_message = porosity_check(q, result.seated_porosity);
-  const double area =
-      seated.total / (sim.walls()[first + 5].point.z - sim.walls()[first + 4].point.z);
-  sim.walls()[first + 5].area = area;
-  const double seated_stress = sim.walls()[first + 5].stress();
-  const Simulation seated_state = sim;
   const double loaded = q.seating_stress + q.load_increment;
-
-  // Drained increment: m_v (Eq. 4.60) and the water stiffness from the void change (Eq. 4.61).
-  result.converged = load_through_top(sim, first, loaded, q).converged && result.converged;
-  const SampleVolumes drained = box_sample_volumes(sim, first);
-  result.drained_settlement =
-      seated_state.walls()[first + 5].point.z - sim.walls()[first + 5].point.z;
-  result.volume_compressibility = (seated.total - drained.total) / seated.total /
-                                  (sim.walls()[first + 5].stress() - seated_stress);
-  result.skempton_b =
-      skempton_b(result.seated_porosity, q.water_compressibility, result.volume_compressibility);
-  result.calibrated_modulus = calibrate_virtual_modulus(
-      water, pore_pressure_from_volumes(seated, drained, q.water_compressibility).linear,
-      drained.porosity(), pressure_weights);
-  report("drained increment", 0.15);
-
-  // Undrained loading of the seated sample.
-  sim = seated_state;
-  sim.set_contact_extension(&water);
-  water.begin_undrained(result.calibrated_modulus);
-  result.converged = load_through_top(sim, first, loaded, q).converged && result.converged;
-  const double z_bottom = sim.walls()[first + 4].point.z;
-  const double z_top0 = sim.walls()[first + 5].point.z;
-  result.undrained_settlement = seated_state.walls()[first + 5].point.z - z_top0;
-  result.height = z_top0 - z_bottom;
-  // Each particle keeps the drainage layer its centre is in after the undrained load (Fig. 4.26,
-  // 4.32): by stable id, since the engine renumbers particles spatially.
-  std::vector<int> layer_by_id;
-  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
-    const std::size_t id = sim.particles().id[i];
-    const int l = static_cast<int>((sim.particles().z[i] - z_bottom) / result.height * q.n_layers);
-    layer_by_id.resize(std::max(layer_by_id.size(), id + 1), 0);
-    layer_by_id[id] = std::clamp(l, 0, q.n_layers - 1);
-  }
+  const bool resumed = static_cast<bool>(checkpoints.restore);
+  if (resumed)
+    checkpoints.restore({&sim, &loop});
+  else
+    prepare_sample(sim, q, pressure_weights, loop, report);
+  WaterElements& water = *loop.water;
+  const std::size_t first = loop.first;
+  const double area = loop.area;
+  const double z_bottom = loop.z_bottom;
+  const double z_top0 = loop.z_top0;
+  const std::vector<int>& layer_by_id = loop.layer_by_id;
   const auto layer_of = [&](std::size_t i) { return layer_by_id[sim.particles().id[i]]; };
   // Layer means of the particle pore pressure (Eq. 5.1-5.2 with `weights` over the three water
   // stress components), the sample mean last.
@@ -399,16 +584,25 @@ OedometerResult run_oedometer(const OedometerParameters& q,
                measure_particle_stresses(sim, water, box_sample_volumes(sim, first).porosity()))
         .water_stress;
   };
-  const std::vector<double> initial = layer_pressures(pressure_weights);
-  result.initial_pore_pressure = initial.back();
-  result.initial_water_stress = water_stress();
-  result.initial_layer_pressure.assign(initial.begin(), initial.end() - 1);
-  result.initial_pore_pressure_exact =
-      result.skempton_b * (sim.walls()[first + 5].stress() - seated_stress);
-  result.consolidation_coefficient =
-      consolidation_coefficient(q.conductivity, result.volume_compressibility, q.water_unit_weight);
-  result.final_settlement = result.volume_compressibility * result.initial_pore_pressure_exact *
-                            result.height;  // Eq. 4.65 with dsigma' = u_i
+  // Dissipation: the water stiffness of each layer is reduced (Eq. 4.46) until the layer's DEM
+  // pore pressure meets its target, from Terzaghi or from the Darcy grid.
+  const auto save = [&](bool preparation) {
+    if (checkpoints.save)
+      checkpoints.save(preparation, sim.n_steps(), sim.time(), {&sim, &loop});
+  };
+  if (!resumed) {
+    const std::vector<double> initial = layer_pressures(pressure_weights);
+    result.initial_pore_pressure = initial.back();
+    result.initial_water_stress = water_stress();
+    result.initial_layer_pressure.assign(initial.begin(), initial.end() - 1);
+    result.consolidation_coefficient = consolidation_coefficient(
+        q.conductivity, result.volume_compressibility, q.water_unit_weight);
+    result.final_settlement = result.volume_compressibility * result.initial_pore_pressure_exact *
+                              result.height;  // Eq. 4.65 with dsigma' = u_i
+    water.begin_dissipation();
+    loop.layer_beta.assign(static_cast<std::size_t>(q.n_layers), 1.0);
+    save(true);
+  }
   report("undrained loading", 0.25);
   const auto layer_ratios = [&]() {
     const std::vector<double> u = layer_pressures(pressure_weights);
@@ -418,9 +612,6 @@ OedometerResult run_oedometer(const OedometerParameters& q,
     return r;
   };
 
-  // Dissipation: the water stiffness of each layer is reduced (Eq. 4.46) until the layer's DEM
-  // pore pressure meets its target, from Terzaghi or from the Darcy grid.
-  water.begin_dissipation();
   const double d = result.height;  // drained at the top only
   std::vector<double> times{0.0};
   times.insert(times.end(), q.time_factors.begin(), q.time_factors.end());
@@ -433,7 +624,7 @@ OedometerResult run_oedometer(const OedometerParameters& q,
     }
     return t;
   };
-  std::vector<double> layer_beta(static_cast<std::size_t>(q.n_layers), 1.0);
+  std::vector<double>& layer_beta = loop.layer_beta;
   // First trial beta = target (Eq. 4.48), or with `warm` the current beta rescaled by target /
   // DEM ratio (a grid step moves the targets little); "iterated" then rescales each layer's beta
   // by target / DEM ratio until Eq. 4.49 holds in every layer (the DEM ratio is close to
@@ -502,12 +693,17 @@ OedometerResult run_oedometer(const OedometerParameters& q,
   };
 
   if (q.targets == "terzaghi") {
-    for (std::size_t k = 0; k < times.size(); ++k) {
+    if (result.states.size() > times.size())
+      throw CheckpointError("the checkpoint holds " + std::to_string(result.states.size()) +
+                            " time factors, this case's Oedometer/time factors " +
+                            std::to_string(q.time_factors.size()));
+    for (std::size_t k = result.states.size(); k < times.size(); ++k) {
       OedometerState state;
       state.converged = true;
       if (k > 0)
         meet_targets(terzaghi_targets(times[k]), false, state);
       record(state, times[k]);
+      save(false);
     }
     return result;
   }

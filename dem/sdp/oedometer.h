@@ -27,12 +27,21 @@
 // pressure is the mean of Eq. 5.1 (Eq. 4.26), on which the water stiffness is then calibrated.
 // Its porosity is measured by Eq. 4.68-4.74; a seated porosity away from the target is
 // reported, not forced.
+//
+// Checkpoints: with OedometerCheckpoints the run offers its state after the preparation (seated
+// sample, drained increment, calibration, undrained load) and after each completed time factor:
+// the DEM engine (section "dem") and the section "oedometer" (the results so far, the walls'
+// reference heights, each particle's drainage layer, the layer betas, the water elements). A run
+// restored from them continues at the next time factor as the uninterrupted one. The Darcy-grid
+// targets carry the grid and the fixed-stress corrections between time factors as well; they
+// are not checkpointed (run_oedometer refuses the combination, naming the parameter).
 
 #include <array>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "dem/core/checkpointable.h"
 #include "dem/core/parameters.h"
 
 namespace sandbridge::dem::sdp {
@@ -135,7 +144,22 @@ struct OedometerResult {
   bool converged = true;
 };
 
+/// Where the run may be saved and what it continues from. `save(preparation, dem_steps, time,
+/// sections)` is called after the preparation (preparation = true) and after each completed time
+/// factor; `restore(sections)`, when given, fills the same sections (the DEM engine first) from a
+/// checkpoint instead of preparing, and the run continues at the next time factor.
+struct OedometerCheckpoints {
+  std::function<void(bool, long, double, const std::vector<const Checkpointable*>&)> save;
+  std::function<void(const std::vector<Checkpointable*>&)> restore;
+  bool enabled() const { return save || restore; }
+};
+
+/// Throws InputError naming `Oedometer/dissipation targets` when checkpoints are asked of the
+/// Darcy-grid targets.
+void check_oedometer_checkpoints(const OedometerParameters& parameters);
+
 OedometerResult run_oedometer(const OedometerParameters& parameters,
-                              const std::function<void(const std::string&, double)>& progress = {});
+                              const std::function<void(const std::string&, double)>& progress = {},
+                              const OedometerCheckpoints& checkpoints = {});
 
 }  // namespace sandbridge::dem::sdp
