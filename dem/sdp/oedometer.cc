@@ -694,8 +694,8 @@ OedometerResult run_oedometer(const OedometerParameters& q,
 
   if (q.targets == "terzaghi") {
     if (result.states.size() > times.size())
-      throw CheckpointError("the checkpoint holds " + std::to_string(result.states.size()) +
-                            " time factors, this case's Oedometer/time factors " +
+      throw CheckpointError("the checkpoint holds " + std::to_string(result.states.size() - 1) +
+                            " completed time factors, this case's Oedometer/time factors has " +
                             std::to_string(q.time_factors.size()));
     for (std::size_t k = result.states.size(); k < times.size(); ++k) {
       OedometerState state;
