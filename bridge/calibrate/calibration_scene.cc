@@ -4,6 +4,13 @@
 // modulus (secant at 50 % of the peak, as the thesis's calibration of Castlegate sandstone),
 // Poisson's ratio, the UCS, and the Mohr-Coulomb cohesion and friction angle of the peaks are
 // compared with the case's target values.
+//
+// Checkpoints (subsection Checkpoint, off by default; either interval > 0 turns them on): the
+// prepared, bonded sample once, then after each completed test, whose records join the scene
+// state. The granularity is one test: the intervals are not checked inside a test, so a run
+// killed during a test repeats that test. `sandbridge calibrate --resume DIR` (or `sandbridge
+// run --resume DIR`) skips the preparation and the completed tests and writes the same
+// summary.json results and CSVs as an uninterrupted run.
 
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
@@ -18,10 +25,12 @@
 #include "bridge/calibrate/strength_analysis.h"
 #include "bridge/input/dem_schema.h"
 #include "bridge/input/input_checks.h"
+#include "bridge/run/checkpointer.h"
 #include "bridge/run/run_context.h"
 #include "bridge/scenes/dem_material.h"
 #include "bridge/scenes/scene.h"
 #include "dem/contact/parallel_bond.h"
+#include "dem/core/checkpointable.h"
 #include "dem/core/simulation.h"
 #include "dem/packing/drilling.h"
 #include "dem/packing/radius_expansion.h"
@@ -45,6 +54,7 @@ const Target targets[] = {{"Young modulus", "Young's modulus E (secant at 50 %)"
 
 void declare_calibration(dealii::ParameterHandler& prm) {
   DemMaterial::declare_parameters(prm);
+  CheckpointParameters::declare_parameters(prm);
   using namespace dealii::Patterns;
   prm.enter_subsection("Calibration");
   prm.declare_entry("consolidation stress", "1e6", Double(0.0, 1e10),
@@ -92,11 +102,13 @@ struct CalibrationScene {
   CompressionTestSettings test;
   int threads = 1;
   std::vector<double> target_values;  // in the order of `targets`
+  CheckpointParameters checkpoint;
 };
 
 CalibrationScene read_calibration(const dealii::ParameterHandler& const_prm) {
   CalibrationScene s;
   s.material.parse_parameters(const_prm);
+  s.checkpoint.parse_parameters(const_prm);
   auto& prm = const_cast<dealii::ParameterHandler&>(const_prm);  // getters are non-const
   if (s.material.packing.vessel.shape != dem::VesselShape::cylinder) {
     prm.enter_subsection("Packing");
@@ -167,14 +179,136 @@ std::size_t count_rattlers(const dem::Simulation& sim) {
   return n;
 }
 
-void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
-  const CalibrationScene scene = read_calibration(prm);
-  dem::Simulation sample;
-  scene.material.apply_to(sample);
-  sample.set_threads(scene.threads);
+const char* const kCalibrationSceneName = "dem-calibration";
 
-  // Preparation: radius expansion, consolidation, bonds.
-  auto t0 = std::chrono::steady_clock::now();
+/// The columns of a test's record in a checkpoint, in this order.
+const char* const record_columns[] = {"step",           "axial strain",          "axial stress",
+                                      "lateral strain", "radial wall strain",    "lateral stress",
+                                      "broken bonds",   "unbalanced force ratio"};
+
+std::vector<std::vector<double>*> record_series(CompressionTestRecord& r) {
+  return {&r.step,
+          &r.curve.axial_strain,
+          &r.curve.axial_stress,
+          &r.curve.lateral_strain,
+          &r.radial_wall_strain,
+          &r.lateral_stress,
+          &r.broken_bonds,
+          &r.unbalanced_force_ratio};
+}
+
+/// A finished test: its record (all the reports are made from it) and its wall-clock seconds.
+struct CompletedTest {
+  CompressionTestRecord record;
+  double seconds = 0.0;
+};
+
+// The checkpoint's "scene" section, read first (the prepared sample is the "dem" section): a
+// checkpoint of another scene, or with another number of tests, is refused by name before
+// anything else is restored. It carries the vessel's walls, the preparation's results and
+// seconds, and the record of each completed test.
+struct CalibrationProgress : dem::Checkpointable {
+  std::size_t expect_tests = 0;  ///< what the case runs, the unconfined test included
+
+  dem::VesselWalls walls;
+  nlohmann::json packing = nlohmann::json::object();  ///< the preparation's results
+  double preparation_seconds = 0.0;
+  std::vector<CompletedTest> done;
+
+  std::string checkpoint_section() const override { return "scene"; }
+
+  void save_checkpoint(dem::SectionWriter& out) const override {
+    out.write_text("scene name", kCalibrationSceneName);
+    out.write_integers("layout", {static_cast<std::int64_t>(expect_tests),
+                                  static_cast<std::int64_t>(std::size(record_columns))});
+    out.write_integers(
+        "walls", {static_cast<std::int64_t>(walls.first), static_cast<std::int64_t>(walls.bottom),
+                  static_cast<std::int64_t>(walls.top), static_cast<std::int64_t>(walls.outer),
+                  static_cast<std::int64_t>(walls.inner)});
+    out.write_text("packing", packing.dump());
+    out.write_real("preparation seconds", preparation_seconds);
+    out.write_integer("tests done", static_cast<std::int64_t>(done.size()));
+    for (std::size_t k = 0; k < done.size(); ++k) {
+      auto t = out.subsection("test " + std::to_string(k));
+      CompressionTestRecord r = done[k].record;
+      const auto series = record_series(r);
+      for (std::size_t c = 0; c < series.size(); ++c)
+        t->write_reals(record_columns[c], *series[c]);
+      t->write_real("confining stress", r.curve.confining_stress);
+      t->write_integers("counters",
+                        {r.confinement_converged ? 1 : 0, r.confinement_steps, r.loading_steps});
+      t->write_text("stop reason", r.stop_reason);
+      t->write_real("seconds", done[k].seconds);
+    }
+  }
+
+  void load_checkpoint(const dem::SectionReader& in) override {
+    check_layout(in);
+    const auto w = in.read_integers("walls", 5);
+    walls.shape = dem::VesselShape::cylinder;
+    walls.first = static_cast<std::size_t>(w[0]);
+    walls.bottom = static_cast<std::size_t>(w[1]);
+    walls.top = static_cast<std::size_t>(w[2]);
+    walls.outer = static_cast<std::size_t>(w[3]);
+    walls.inner = static_cast<std::size_t>(w[4]);
+    try {
+      packing = nlohmann::json::parse(in.read_text("packing"));
+    } catch (const nlohmann::json::exception& e) {
+      throw dem::CheckpointError(in.where() + "/packing is not JSON: " + e.what());
+    }
+    preparation_seconds = in.read_real("preparation seconds");
+    const std::int64_t n = in.read_integer("tests done");
+    if (n < 0 || n > static_cast<std::int64_t>(expect_tests))
+      throw dem::CheckpointError(in.where() + "/tests done is " + std::to_string(n) +
+                                 ", not between 0 and " + std::to_string(expect_tests));
+    done.assign(static_cast<std::size_t>(n), {});
+    for (std::size_t k = 0; k < done.size(); ++k) {
+      const auto t = in.subsection("test " + std::to_string(k));
+      CompressionTestRecord& r = done[k].record;
+      const auto series = record_series(r);
+      for (std::size_t c = 0; c < series.size(); ++c) {
+        *series[c] = t->read_reals(record_columns[c]);
+        if (series[c]->size() != r.step.size() || r.step.empty())
+          throw dem::CheckpointError(t->where() + ": the record's columns differ in length");
+      }
+      r.curve.confining_stress = t->read_real("confining stress");
+      const auto c = t->read_integers("counters", 3);
+      r.confinement_converged = c[0] != 0;
+      r.confinement_steps = c[1];
+      r.loading_steps = c[2];
+      r.stop_reason = t->read_text("stop reason");
+      done[k].seconds = t->read_real("seconds");
+    }
+  }
+
+ private:
+  // The scene and the number of tests, each mismatch named.
+  void check_layout(const dem::SectionReader& in) const {
+    const std::string scene = in.has("scene name") ? in.read_text("scene name") : "";
+    if (scene != kCalibrationSceneName)
+      throw dem::CheckpointError(
+          in.where() + ": the checkpoint was written by " +
+          (scene.empty() ? std::string("another scene (its scene section has no scene name)")
+                         : "scene '" + scene + "'") +
+          "; this case runs scene '" + kCalibrationSceneName + "', which cannot continue it");
+    const auto layout = in.read_integers("layout", 2);
+    if (layout[0] != static_cast<std::int64_t>(expect_tests))
+      throw dem::CheckpointError(in.where() + ": the checkpoint's calibration has " +
+                                 std::to_string(layout[0]) + " tests, this case's " +
+                                 std::to_string(expect_tests) +
+                                 " (Calibration/confining stresses and the unconfined test)");
+    if (layout[1] != static_cast<std::int64_t>(std::size(record_columns)))
+      throw dem::CheckpointError(in.where() + ": the checkpoint's test records have " +
+                                 std::to_string(layout[1]) + " columns, this version's " +
+                                 std::to_string(std::size(record_columns)));
+  }
+};
+
+/// Packing by radius expansion, consolidation and bonds; the walls, results and seconds go into
+/// the scene state.
+void prepare_sample(const CalibrationScene& scene, dem::Simulation& sample,
+                    CalibrationProgress& state, RunContext& context) {
+  const auto t0 = std::chrono::steady_clock::now();
   const dem::PackingResult packed = dem::pack_by_radius_expansion(sample, scene.material.packing);
   context.log("packing: " + std::to_string(packed.n_particles) + " grains, time step " +
               dem::format_number(sample.time_step()) + " s, porosity " +
@@ -205,23 +339,51 @@ void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
   context.log("bonds: " + std::to_string(n_bonds) + " of " +
               std::to_string(sample.statistics().n_contacts) + " contacts; time step " +
               dem::format_number(sample.time_step()) + " s");
-  context.timer().add("preparation",
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  auto& res = context.results();
-  res["packing"] = {{"grains", packed.n_particles},
-                    {"target_porosity", packed.target_porosity},
-                    {"porosity_after_expansion", packed.porosity},
-                    {"target_porosity_reached", packed.target_reached},
-                    {"message", packed.message},
-                    {"porosity_after_consolidation", porosity},
-                    {"consolidation_converged", consolidated.converged},
-                    {"rattlers", n_rattlers},
-                    {"bonds", n_bonds},
-                    {"time_step_s", sample.time_step()}};
+  state.preparation_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  state.walls = packed.walls;
+  state.packing = {{"grains", packed.n_particles},
+                   {"target_porosity", packed.target_porosity},
+                   {"porosity_after_expansion", packed.porosity},
+                   {"target_porosity_reached", packed.target_reached},
+                   {"message", packed.message},
+                   {"porosity_after_consolidation", porosity},
+                   {"consolidation_converged", consolidated.converged},
+                   {"rattlers", n_rattlers},
+                   {"bonds", n_bonds},
+                   {"time_step_s", sample.time_step()}};
+}
 
-  // The tests, each on a copy of the prepared sample.
+void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
+  const CalibrationScene scene = read_calibration(prm);
+  dem::Simulation sample;
+  scene.material.apply_to(sample);
+  sample.set_threads(scene.threads);
   std::vector<double> confinements = {0.0};
   confinements.insert(confinements.end(), scene.confinements.begin(), scene.confinements.end());
+
+  // Preparation (radius expansion, consolidation, bonds), or the prepared sample and the
+  // completed tests from a checkpoint.
+  Checkpointer checkpointer(context, scene.checkpoint);
+  CalibrationProgress state;
+  state.expect_tests = confinements.size();
+  const std::vector<dem::Checkpointable*> sections = {&state, &sample};
+  const std::vector<const dem::Checkpointable*> saved(sections.begin(), sections.end());
+  if (checkpointer.resuming()) {
+    checkpointer.restore(sections);
+    context.log("continuing the calibration after " + std::to_string(state.done.size()) + " of " +
+                std::to_string(confinements.size()) + " tests");
+  } else {
+    prepare_sample(scene, sample, state, context);
+    if (scene.checkpoint.enabled())
+      checkpointer.write(0, sample.time(), saved);  // a resumed run never prepares again
+  }
+  context.timer().add("preparation", state.preparation_seconds);
+  auto& res = context.results();
+  res["packing"] = state.packing;
+  const dem::VesselWalls& walls = state.walls;
+
+  // The tests, each on a copy of the prepared sample; the checkpoint after test k is named k + 1.
   std::vector<double> sigma_3, peaks;
   std::vector<CurveProperties> properties;
   PlotSpec curves;
@@ -231,21 +393,28 @@ void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
   curves.x_scale = 100.0;
   curves.y_scale = 1e-6;
   nlohmann::json tests = nlohmann::json::array();
-  for (double confinement : confinements) {
+  for (std::size_t k = 0; k < confinements.size(); ++k) {
+    const double confinement = confinements[k];
     const std::string name = test_name(confinement);
-    dem::Simulation sim = sample;
-    CompressionTestSettings settings = scene.test;
-    settings.confining_stress = confinement;
-    auto progress = context.progress(name, "permille strain",
-                                     static_cast<long>(1000.0 * settings.max_axial_strain));
-    const auto t1 = std::chrono::steady_clock::now();
-    const CompressionTestRecord rec = run_compression_test(
-        sim, packed.walls, settings,
-        [&](double strain) { progress.update(static_cast<long>(1000.0 * strain)); });
-    progress.finish();
-    context.timer().add(
-        "test " + name,
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+    if (k == state.done.size()) {
+      dem::Simulation sim = sample;
+      CompressionTestSettings settings = scene.test;
+      settings.confining_stress = confinement;
+      auto progress = context.progress(name, "permille strain",
+                                       static_cast<long>(1000.0 * settings.max_axial_strain));
+      const auto t1 = std::chrono::steady_clock::now();
+      CompletedTest test;
+      test.record = run_compression_test(sim, walls, settings, [&](double strain) {
+        progress.update(static_cast<long>(1000.0 * strain));
+      });
+      progress.finish();
+      test.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+      state.done.push_back(std::move(test));
+      if (scene.checkpoint.enabled())
+        checkpointer.write(static_cast<long>(k + 1), sample.time(), saved);
+    }
+    const CompressionTestRecord& rec = state.done[k].record;
+    context.timer().add("test " + name, state.done[k].seconds);
     CsvTable table;
     table.columns = {"step [1]",
                      "axial strain [1]",
@@ -255,11 +424,11 @@ void run_calibration(const dealii::ParameterHandler& prm, RunContext& context) {
                      "radial strain wall [1]",
                      "broken bonds [1]",
                      "unbalanced force ratio [1]"};
-    for (std::size_t k = 0; k < rec.step.size(); ++k)
-      table.rows.push_back({rec.step[k], rec.curve.axial_strain[k], rec.curve.axial_stress[k],
-                            rec.lateral_stress[k], rec.curve.lateral_strain[k],
-                            rec.radial_wall_strain[k], rec.broken_bonds[k],
-                            rec.unbalanced_force_ratio[k]});
+    for (std::size_t r = 0; r < rec.step.size(); ++r)
+      table.rows.push_back({rec.step[r], rec.curve.axial_strain[r], rec.curve.axial_stress[r],
+                            rec.lateral_stress[r], rec.curve.lateral_strain[r],
+                            rec.radial_wall_strain[r], rec.broken_bonds[r],
+                            rec.unbalanced_force_ratio[r]});
     context.write_csv("stress_strain_" + name + ".csv", table);
     curves.series.push_back(
         {"stress_strain_" + name + ".csv", "axial strain [1]", "axial stress [Pa]",
