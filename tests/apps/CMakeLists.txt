@@ -17,6 +17,14 @@ target_compile_definitions(test_calibrate PRIVATE
   SANDBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_calibrate sandbridge)
 gtest_discover_tests(test_calibrate DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+add_executable(test_calibrate_resume test_calibrate_resume.cc)
+target_link_libraries(test_calibrate_resume PRIVATE sandbridge_bridge nlohmann_json::nlohmann_json
+                                                    GTest::gtest_main sandbridge_warnings)
+target_compile_definitions(test_calibrate_resume PRIVATE
+  SANDBRIDGE_EXECUTABLE="$<TARGET_FILE:sandbridge>"
+  SANDBRIDGE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_calibrate_resume sandbridge)
+gtest_discover_tests(test_calibrate_resume DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 
 # The sanding scene on the small thick-walled cylinder (about a minute).
 add_executable(test_sanding test_sanding.cc)

@@ -1,0 +1,139 @@
+// `sandbridge calibrate --resume` on the small Castlegate case (its loading cut at 0.6 % axial
+// strain so that the three tests take seconds): an uninterrupted run without checkpoints, and
+// the same case with checkpoints (after the preparation and after each test) killed with SIGKILL
+// once the unconfined test's checkpoint is written, then resumed. The resumed run repeats
+// neither the preparation nor the completed tests, and its summary numbers and CSVs equal those
+// of the uninterrupted run bit for bit (same thread count). A checkpoint whose scene section is
+// another scene's is refused with that scene named.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "bridge/run/checkpointer.h"
+#include "cli_runner.h"
+#include "dem/io/checkpoint_file.h"
+#include "kill_and_resume.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using sandbridge::testing::kill_after_checkpoint;
+using sandbridge::testing::run_cli;
+using sandbridge::testing::seconds_since;
+using sandbridge::testing::shell_words;
+using sandbridge::testing::slurp;
+using Result = sandbridge::testing::CliResult;
+
+const char* const kOutputs[] = {"stress_strain_ucs.csv", "stress_strain_triaxial_5MPa.csv",
+                                "stress_strain_triaxial_10MPa.csv", "mohr_coulomb.csv"};
+
+std::vector<std::string> case_arguments(bool checkpoints, const fs::path& output) {
+  std::vector<std::string> args = {
+      "calibrate",
+      std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/castlegate/castlegate-small.prm",
+      "--quiet",
+      "--output",
+      output.string(),
+      "--set",
+      "Calibration/max axial strain=0.006"};
+  if (checkpoints)
+    args.insert(args.end(), {"--set", "Checkpoint/interval steps=1"});
+  return args;
+}
+
+nlohmann::json numbers_of(const fs::path& run) {
+  return nlohmann::json::parse(slurp(run / "summary.json"))["results"];
+}
+
+// A scene section standing in for what another scene leaves in a checkpoint.
+struct ForeignScene : sandbridge::dem::Checkpointable {
+  std::string checkpoint_section() const override { return "scene"; }
+  void save_checkpoint(sandbridge::dem::SectionWriter& out) const override {
+    out.write_text("scene name", "sdp-triaxial-undrained");
+    out.write_text("drainage", "undrained");
+  }
+  void load_checkpoint(const sandbridge::dem::SectionReader&) override {}
+};
+
+class CalibrateResume : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // The plots are not what is tested here; an empty plotting script saves seconds per run.
+    const fs::path no_plot = fs::temp_directory_path() / "sandbridge-calibrate-resume-no-plot.py";
+    std::ofstream(no_plot) << "\n";
+    ::setenv("SANDBRIDGE_PLOT_SCRIPT", no_plot.c_str(), 1);
+    dir_ =
+        fs::temp_directory_path() / ("sandbridge-calibrate-resume-" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(CalibrateResume, KilledAfterATestResumesBitIdenticallyAndRefusesAnotherScene) {
+  const fs::path straight = dir_ / "straight", killed = dir_ / "killed";
+  auto t0 = std::chrono::steady_clock::now();
+  const Result a = run_cli(shell_words(case_arguments(false, straight)));
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const double straight_seconds = seconds_since(t0);
+  EXPECT_FALSE(fs::exists(straight / "checkpoints"));  // off by default
+
+  // Killed once the checkpoint after the unconfined test (named 1; the prepared sample's is 0)
+  // is on disk; the second triaxial test cannot be done yet.
+  const long step = kill_after_checkpoint(case_arguments(true, killed), killed, 0);
+  ASSERT_GE(step, 1);
+  ASSERT_LE(step, 2);
+  const fs::path checkpoint = sandbridge::bridge::newest_checkpoint(killed);
+  const auto checkpoint_bytes = fs::file_size(checkpoint);
+
+  // Another scene's checkpoint, with this run's header and parameters, is refused by name.
+  const fs::path foreign = dir_ / "foreign";
+  fs::create_directories(foreign / "checkpoints");
+  fs::copy_file(killed / "parameters.prm", foreign / "parameters.prm");
+  const ForeignScene scene;
+  sandbridge::dem::write_checkpoint(foreign / "checkpoints" / checkpoint.filename(),
+                                    sandbridge::dem::read_checkpoint_header(checkpoint), {&scene});
+  const Result refused = run_cli("calibrate --resume " + foreign.string() + " --quiet");
+  EXPECT_NE(refused.exit_code, 0) << refused.output;
+  EXPECT_NE(refused.output.find("written by scene 'sdp-triaxial-undrained'"), std::string::npos)
+      << refused.output;
+  EXPECT_NE(refused.output.find("this case runs scene 'dem-calibration'"), std::string::npos)
+      << refused.output;
+  EXPECT_FALSE(fs::exists(foreign / "summary.json"));
+
+  t0 = std::chrono::steady_clock::now();
+  const Result b = run_cli("calibrate --resume " + killed.string() + " --quiet");
+  ASSERT_EQ(b.exit_code, 0) << b.output;
+  std::printf(
+      "uninterrupted run %.2f s; killed at checkpoint %ld (%ld bytes); the resumed run %.2f s\n",
+      straight_seconds, step, static_cast<long>(checkpoint_bytes), seconds_since(t0));
+  // calibrate's comparison table is printed after the resumed run too.
+  EXPECT_NE(b.output.find("against its targets"), std::string::npos) << b.output;
+  // log.txt holds both runs; the resumed one's part starts where it says so.
+  const std::string whole_log = slurp(killed / "log.txt");
+  const std::size_t resumed_from = whole_log.find("resuming scene 'dem-calibration'");
+  ASSERT_NE(resumed_from, std::string::npos) << whole_log;
+  const std::string log = whole_log.substr(resumed_from);
+  EXPECT_NE(log.find("continuing the calibration after " + std::to_string(step) + " of 3 tests"),
+            std::string::npos)
+      << log;
+  EXPECT_EQ(log.find("packing: "), std::string::npos) << "the preparation ran again:\n" << log;
+
+  const nlohmann::json ra = numbers_of(straight), rb = numbers_of(killed);
+  EXPECT_EQ(ra, rb) << ra.dump(1) << "\n" << rb.dump(1);
+  for (const char* csv : kOutputs) {
+    const std::string table = slurp(straight / csv);
+    EXPECT_GT(table.size(), 100u) << csv;
+    EXPECT_EQ(table, slurp(killed / csv)) << csv;
+  }
+  // The tests loaded the sample.
+  EXPECT_GT(ra["tests"][0]["peak_axial_stress_Pa"].get<double>(), 0.0);
+}
+
+}  // namespace
