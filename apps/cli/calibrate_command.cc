@@ -64,8 +64,9 @@ int calibrate_command(const Arguments& args) {
     output = resume;
     case_file = (fs::path(resume) / "parameters.prm").string();
   }
-  // The case must be a calibration; everything else (options, checks, the run) is `run`'s.
-  if (!case_file.empty()) {
+  // The case must be a calibration; everything else (options, checks, the run) is `run`'s (also
+  // the message when DIR is not the folder of a run).
+  if (!case_file.empty() && (resume.empty() || fs::exists(case_file))) {
     try {
       CaseReader reader;
       reader.read_file(case_file);
