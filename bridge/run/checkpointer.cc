@@ -24,7 +24,9 @@ void CheckpointParameters::declare_parameters(dealii::ParameterHandler& prm) {
                     "checks convergence (every 100 steps in the DEM scenes; after each coupling "
                     "iteration in spf-sanding, counting its DEM steps from the dry state; after "
                     "each strain increment in sdp-triaxial-undrained, counting the loading steps "
-                    "from the consolidated state, the undrained trial included). Units: 1.");
+                    "from the consolidated state, the undrained trial included; in dem-calibration "
+                    "after the preparation and after each test, any interval > 0 turning them "
+                    "on). Units: 1.");
   prm.declare_entry("interval seconds", "0", dealii::Patterns::Double(0.0),
                     "Wall-clock seconds between checkpoints; 0 means not by time. Units: s");
   prm.leave_subsection();
