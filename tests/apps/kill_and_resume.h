@@ -5,9 +5,13 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -50,5 +54,25 @@ inline long kill_after_checkpoint(const std::vector<std::string>& arguments,
   EXPECT_FALSE(std::filesystem::exists(dir / "summary.json"));
   return newest_step(dir);
 }
+
+/// A fresh folder per test, `dir_`, removed after it, and the plots turned off (an empty
+/// plotting script): they are not what the kill-and-resume tests check, and cost seconds a run.
+class RunFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const ::testing::TestInfo* test = ::testing::UnitTest::GetInstance()->current_test_info();
+    const std::string name = std::string("sandbridge-") + test->test_suite_name() + "-" +
+                             test->name() + "-" + std::to_string(::getpid());
+    const std::filesystem::path no_plot =
+        std::filesystem::temp_directory_path() / (name + "-no-plot.py");
+    std::ofstream(no_plot) << "\n";
+    ::setenv("SANDBRIDGE_PLOT_SCRIPT", no_plot.c_str(), 1);
+    dir_ = std::filesystem::temp_directory_path() / name;
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+};
 
 }  // namespace sandbridge::testing

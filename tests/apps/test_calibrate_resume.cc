@@ -60,21 +60,7 @@ struct ForeignScene : sandbridge::dem::Checkpointable {
   void load_checkpoint(const sandbridge::dem::SectionReader&) override {}
 };
 
-class CalibrateResume : public ::testing::Test {
- protected:
-  void SetUp() override {
-    // The plots are not what is tested here; an empty plotting script saves seconds per run.
-    const fs::path no_plot = fs::temp_directory_path() / "sandbridge-calibrate-resume-no-plot.py";
-    std::ofstream(no_plot) << "\n";
-    ::setenv("SANDBRIDGE_PLOT_SCRIPT", no_plot.c_str(), 1);
-    dir_ =
-        fs::temp_directory_path() / ("sandbridge-calibrate-resume-" + std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class CalibrateResume : public sandbridge::testing::RunFolderTest {};
 
 TEST_F(CalibrateResume, KilledAfterATestResumesBitIdenticallyAndRefusesAnotherScene) {
   const fs::path straight = dir_ / "straight", killed = dir_ / "killed";

@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include "cli_runner.h"
+#include "kill_and_resume.h"
 
 #include <chrono>
 #include <cstdio>
@@ -82,27 +83,13 @@ std::vector<std::string> split_arguments(const std::string& args) {
   return out;
 }
 
-class Resume : public ::testing::Test {
+class Resume : public sandbridge::testing::RunFolderTest {
  protected:
-  void SetUp() override {
-    // The plots are not what is tested here; an empty plotting script saves seconds per run.
-    const fs::path no_plot = fs::temp_directory_path() / "sandbridge-resume-no-plot.py";
-    std::ofstream(no_plot) << "\n";
-    ::setenv("SANDBRIDGE_PLOT_SCRIPT", no_plot.c_str(), 1);
-    dir_ = fs::temp_directory_path() /
-           ("sandbridge-resume-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   void expect_rejected(const Result& r, const std::vector<std::string>& fragments) {
     EXPECT_EQ(r.exit_code, 2) << r.output;
     for (const auto& f : fragments)
       EXPECT_NE(r.output.find(f), std::string::npos) << r.output;
   }
-  fs::path dir_;
 };
 
 TEST_F(Resume, KilledRunResumesBitIdenticallyAndLosesAtMostOneInterval) {

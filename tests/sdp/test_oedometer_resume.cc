@@ -54,23 +54,7 @@ nlohmann::json numbers_of(const fs::path& run) {
   return nlohmann::json::parse(slurp(run / "summary.json"))["results"];
 }
 
-class OedometerResume : public ::testing::Test {
- protected:
-  void SetUp() override {
-    // The plots are not what is tested here; an empty plotting script saves seconds per run.
-    const fs::path no_plot = fs::temp_directory_path() / "sandbridge-oedometer-resume-no-plot.py";
-    std::ofstream(no_plot) << "\n";
-    ::setenv("SANDBRIDGE_PLOT_SCRIPT", no_plot.c_str(), 1);
-    dir_ = fs::temp_directory_path() /
-           ("sandbridge-oedometer-resume-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class OedometerResume : public sandbridge::testing::RunFolderTest {};
 
 TEST_F(OedometerResume, KilledTwiceResumesBitIdentically) {
   const fs::path straight = dir_ / "straight", killed = dir_ / "killed";

@@ -99,23 +99,7 @@ double modulus_after(const fs::path& run, int k) {
   return cells.size() >= 2 ? std::stod(cells[cells.size() - 2]) : 0.0;
 }
 
-class TriaxialResume : public ::testing::Test {
- protected:
-  void SetUp() override {
-    // The plots are not what is tested here; an empty plotting script saves seconds per run.
-    const fs::path no_plot = fs::temp_directory_path() / "sandbridge-triaxial-resume-no-plot.py";
-    std::ofstream(no_plot) << "\n";
-    ::setenv("SANDBRIDGE_PLOT_SCRIPT", no_plot.c_str(), 1);
-    dir_ = fs::temp_directory_path() /
-           ("sandbridge-triaxial-resume-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class TriaxialResume : public sandbridge::testing::RunFolderTest {};
 
 TEST_F(TriaxialResume, UndrainedKilledTwiceResumesBitIdentically) {
   const fs::path straight = dir_ / "straight", killed = dir_ / "killed";

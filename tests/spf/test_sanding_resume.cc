@@ -137,23 +137,7 @@ void expect_same_outputs(const fs::path& straight, const fs::path& killed) {
   }
 }
 
-class SandingResume : public ::testing::Test {
- protected:
-  void SetUp() override {
-    // The plots are not what is tested here; an empty plotting script saves seconds per run.
-    const fs::path no_plot = fs::temp_directory_path() / "sandbridge-sanding-resume-no-plot.py";
-    std::ofstream(no_plot) << "\n";
-    ::setenv("SANDBRIDGE_PLOT_SCRIPT", no_plot.c_str(), 1);
-    dir_ = fs::temp_directory_path() /
-           ("sandbridge-sanding-resume-" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
-            std::to_string(::getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class SandingResume : public sandbridge::testing::RunFolderTest {};
 
 TEST_F(SandingResume, KilledTwiceResumesBitIdentically) {
   const fs::path straight = dir_ / "straight", killed = dir_ / "killed";
