@@ -276,6 +276,8 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
   res["final_settlement_m"] = r.final_settlement;
   res["drained_increment_settlement_m"] = r.drained_settlement;
   res["undrained_settlement_m"] = r.undrained_settlement;
+  res["undrained_void_pressure_Pa"] = r.undrained_void_pressure;
+  res["calibrated_water_modulus_Pa"] = r.calibrated_modulus;
   res["max_layer_pressure_error"] = r.pressure_error;
   res["max_settlement_error"] = r.settlement_error;
   if (grid)
@@ -283,7 +285,8 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
   context.log("m_v = " + dem::format_number(r.volume_compressibility * 1e6) +
               " m^2/MN, B = " + dem::format_number(r.skempton_b) +
               ", u_i = " + dem::format_number(r.initial_pore_pressure) + " Pa (B dsigma " +
-              dem::format_number(r.initial_pore_pressure_exact) +
+              dem::format_number(r.initial_pore_pressure_exact) + ", pore volume " +
+              dem::format_number(r.undrained_void_pressure) +
               " Pa), c_v = " + dem::format_number(r.consolidation_coefficient) +
               " m^2/s; largest layer pressure error " + dem::format_number(r.pressure_error) +
               " u0, settlement error " + dem::format_number(100 * r.settlement_error) +

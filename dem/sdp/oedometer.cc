@@ -202,7 +202,8 @@ std::vector<double> result_scalars(const OedometerResult& r) {
           r.pressure_error,
           r.settlement_error,
           r.volume_balance_error,
-          r.converged ? 1.0 : 0.0};
+          r.converged ? 1.0 : 0.0,
+          r.undrained_void_pressure};
 }
 
 void set_result_scalars(OedometerResult& r, const std::vector<double>& v) {
@@ -225,6 +226,7 @@ void set_result_scalars(OedometerResult& r, const std::vector<double>& v) {
   r.settlement_error = v[18];
   r.volume_balance_error = v[19];
   r.converged = v[20] != 0.0;
+  r.undrained_void_pressure = v[21];
 }
 
 /// The run between two time factors, apart from the DEM engine (the section "oedometer"): the
@@ -405,6 +407,9 @@ void prepare_sample(Simulation& sim, const OedometerParameters& q,
   sim.set_contact_extension(&water);
   water.begin_undrained(result.calibrated_modulus);
   result.converged = load_through_top(sim, first, loaded, q).converged && result.converged;
+  result.undrained_void_pressure =
+      pore_pressure_from_volumes(seated, box_sample_volumes(sim, first), q.water_compressibility)
+          .linear;
   const double z_bottom = loop.z_bottom = sim.walls()[first + 4].point.z;
   const double z_top0 = loop.z_top0 = sim.walls()[first + 5].point.z;
   result.undrained_settlement = seated_state.walls()[first + 5].point.z - z_top0;

@@ -133,6 +133,9 @@ struct OedometerResult {
   double consolidation_coefficient = 0.0;    ///< c_v (m^2/s), Eq. 4.64
   double final_settlement = 0.0;             ///< m_v u_i H (m), Eq. 4.65
   double calibrated_modulus = 0.0;           ///< E_w (Pa)
+  /// Pore pressure of the seated sample's void change under the undrained load (Eq. 4.58-4.59,
+  /// Pa), reported beside the water elements' u_i.
+  double undrained_void_pressure = 0.0;
   std::vector<OedometerState> states;
   std::vector<double> initial_layer_pressure;    ///< u_layer(0) after undrained loading (Pa)
   std::array<double, 3> initial_water_stress{};  ///< u_(m)xx, yy, zz after undrained loading (Pa)
