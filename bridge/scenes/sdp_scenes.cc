@@ -277,6 +277,9 @@ void run_oedometer_scene(const dealii::ParameterHandler& prm, RunContext& contex
   res["drained_increment_settlement_m"] = r.drained_settlement;
   res["undrained_settlement_m"] = r.undrained_settlement;
   res["undrained_void_pressure_Pa"] = r.undrained_void_pressure;
+  // The water stress is not isotropic under one-dimensional loading; u_i is its mean (Eq. 4.26).
+  res["initial_water_stress_xx_yy_zz_Pa"] = {r.initial_water_stress[0], r.initial_water_stress[1],
+                                             r.initial_water_stress[2]};
   res["calibrated_water_modulus_Pa"] = r.calibrated_modulus;
   res["max_layer_pressure_error"] = r.pressure_error;
   res["max_settlement_error"] = r.settlement_error;

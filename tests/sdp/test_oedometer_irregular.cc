@@ -181,8 +181,11 @@ TEST(Oedometer, FrictionlessSeatedIrregularPackingFollowsTerzaghi) {
   // per interval: with 4, its own time error in the first interval (T_v = 0 to 0.3) is about
   // 0.1 u0, and the layers miss by 0.14-0.18 u0 on three of four samples (README). In that
   // first interval the coupling ends some steps at its 10 passes on every sample tried, so it
-  // is asserted converged from T_v = 0.5 on. u_i is not asserted: 10-25 % below B dsigma
-  // (README).
+  // is asserted converged from T_v = 0.5 on. u_i, the mean of Eq. 4.26, is 10-25 % below
+  // B dsigma: under the one-dimensional load the water elements' lateral stresses stay below
+  // the vertical one. The vertical water stress carries the load and is asserted against
+  // B dsigma (Eq. 4.52) within the 5 % for irregular packings (2.7-2.9 % low on four
+  // samples and at the thesis's size, README).
   for (const char* targets : {"terzaghi", "darcy grid"}) {
     OedometerParameters q = small_irregular_sample();
     q.seating_friction = 0.0;
@@ -198,6 +201,9 @@ TEST(Oedometer, FrictionlessSeatedIrregularPackingFollowsTerzaghi) {
     }
     ASSERT_TRUE(r.converged) << targets;
     ASSERT_EQ(r.states.size(), 5u) << targets;
+    EXPECT_NEAR(r.initial_water_stress[2], r.initial_pore_pressure_exact,
+                0.05 * r.initial_pore_pressure_exact)
+        << targets;
     EXPECT_LT(r.settlement_error, 0.10) << targets;
     for (const OedometerState& s : r.states) {
       EXPECT_TRUE(s.targets_met) << targets << ", T_v " << s.time_factor;
