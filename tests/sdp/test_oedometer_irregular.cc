@@ -129,17 +129,16 @@ OedometerParameters small_irregular_sample_with_darcy_grid() {
 TEST(Oedometer, IrregularPackingDarcyGridConsolidatesWithItsOwnCompressibility) {
   // The same sample and times with the targets from the SPF Darcy grid (the case file
   // sdp-oedometer-irregular-darcy-small.prm seated with the test friction and with 4 grid steps
-  // per interval). The grid takes the DEM's measured volume change,
-  // so it consolidates with the compressibility the skeleton shows while it dissipates, m_v',
-  // about half the drained increment's m_v (half the drained settlement happens during the
-  // undrained load, see the README): the layer pressures fall about twice as fast as Eq. 4.63
-  // with m_v. Asserted: every DEM solve converged and met Eq. 4.49, the coupling converged from
-  // T_v = 0.5 on (in the first interval, T_v = 0 to 0.3, some grid steps end at their passes on
-  // seeds 2, 3 and 4; seed 1 converges there too), the DEM layers carry the grid's pressures,
-  // the water balance, and the grid
-  // pressures and the settlement history against Eq. 4.63 and 4.66 with m_v' (10 % of u0 and
-  // of the final settlement, the tolerance). Against Eq. 4.63 with m_v it misses
-  // (IrregularDarcyGridFollowsTerzaghi, disabled).
+  // per interval). The grid takes the DEM's measured volume change, so it consolidates with the
+  // compressibility the skeleton shows while it dissipates, m_v', about half the drained
+  // increment's m_v (half the drained settlement happens during the undrained load, see the
+  // README): the layer pressures fall about twice as fast as Eq. 4.63 with m_v. Asserted: every
+  // DEM solve converged and met Eq. 4.49, the coupling converged from T_v = 0.5 on (in the
+  // first interval, T_v = 0 to 0.3, some grid steps end at their passes on seeds 2, 3 and 4;
+  // seed 1 converges there too), the DEM layers carry the grid's pressures, the water balance,
+  // and the grid pressures and the settlement history against Eq. 4.63 and 4.66 with m_v' (10 %
+  // of u0 and of the final settlement, the tolerance). Against Eq. 4.63 with m_v it
+  // misses (IrregularDarcyGridFollowsTerzaghi, disabled).
   const OedometerResult r = run_oedometer(small_irregular_sample_with_darcy_grid());
   print_darcy(r);
   ASSERT_TRUE(r.converged);
