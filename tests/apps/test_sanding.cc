@@ -50,7 +50,7 @@ TEST(SpfSanding, SmallThickWalledCylinderBalancesItsWallLoadsAndCountsEveryGrain
 
 // The small variant at the thesis's load (60 MPa, dry; section 3.3.3): the sigma_theta profile of
 // the elastic zone against Risnes (Eq. 3.27-3.28) and the plastic radius, the sigma_theta peak,
-// against the Risnes R_c. The rings are 2 mm wide, one or two grains; the tolerances are
+// against the Risnes R_c. The rings are 2 mm wide, one or two grains; the verification tolerances are
 // 10 % on the elastic profile (its mean over the rings) and 25 % on the plastic radius.
 TEST(SpfSanding, SmallThickWalledCylinderAt60MPaFollowsRisnes) {
   const fs::path dir =

@@ -6,7 +6,7 @@
 //   storage change + outflow through the top = 0 to round-off at every step and over the run;
 // - the coupled oedometer: the grid's layer pressures are the DEM's targets, the DEM's layer
 //   volume change is the grid's source; layer pressures against Eq. 4.63 and settlement against
-//   Eq. 4.65-4.67 within 10 % (the tolerance).
+//   Eq. 4.65-4.67 within 10 % (the verification tolerance).
 #include <gtest/gtest.h>
 
 #include <algorithm>
