@@ -58,6 +58,14 @@ void ContactParameters::declare_parameters(ParameterSchema& s) {
   s.declare_real("rolling damping", 0.0, 0.0, 10.0, "1",
                  "Viscous rolling damping as a fraction of its critical value "
                  "2 sqrt(I_r k_r), acting while the rolling spring is elastic.");
+  s.declare_selection(
+      "pair loop", "scalar", {"scalar", "vector"},
+      "How the linear law's particle contacts are computed: one list entry at a time (scalar), "
+      "or eight at a time in AVX-512 lanes (vector; about 1.3-1.6 times faster, the bonds "
+      "updated per entry). The two agree within round-off, but a prepared sample then differs "
+      "as another realization would; the case files' results were measured with the scalar "
+      "loop. Rolling resistance, water elements and energy book-keeping take the scalar loop "
+      "either way, and so does a build without AVX-512.");
   s.leave_subsection();
 }
 
@@ -76,6 +84,7 @@ void ContactParameters::parse_parameters(const ParameterValues& v_in) {
   rolling_resistance = v.get_text("rolling resistance") == "elastic-plastic";
   rolling_friction = v.get_real("rolling friction");
   rolling_damping = v.get_real("rolling damping");
+  vector_pair_loop = v.get_text("pair loop") == "vector";
   check();
 }
 

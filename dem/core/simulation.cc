@@ -6,8 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <type_traits>
 
 #include "dem/contact/kernels.h"
+#include "dem/contact/linear_pair_batch.h"
 #include "dem/contact/rolling_resistance.h"
 
 namespace sandbridge::dem {
@@ -122,6 +124,14 @@ std::size_t Simulation::add_particle(const Vec3& position, double radius, double
   return particles_.add(position, radius, density,
                         particle_stiffness_from_modulus(radius, contact_.contact_modulus),
                         material);
+}
+
+bool Simulation::vector_pair_loop_built() {
+#if defined(SANDBRIDGE_LINEAR_PAIR_BATCH)
+  return true;
+#else
+  return false;
+#endif
 }
 
 void Simulation::set_threads(int n) {
@@ -434,6 +444,11 @@ void Simulation::compute_pair_forces() {
   // Rolling resistance and bonds are template parameters too, so that the default loop carries
   // none of them.
   const bool linear = contact_.law == ContactLaw::linear;
+  if (!kEnergy && contact_.vector_pair_loop && linear && !contact_.rolling_resistance &&
+      contact_extension_ == nullptr &&
+      (listed_bonds_ > 0 && bond_map_valid_ ? batched_pair_force_loop<true>()
+                                            : batched_pair_force_loop<false>()))
+    return;
   if (contact_.rolling_resistance) {
     if (linear)
       dispatch_pair_force_loop<ContactLaw::linear, kEnergy, true>();
@@ -637,6 +652,119 @@ void Simulation::pair_force_loop() {
     s.damping += local.damping;
     s.friction += local.friction;
   }
+}
+
+template <bool kBonded>
+bool Simulation::batched_pair_force_loop() {
+#if defined(SANDBRIDGE_LINEAR_PAIR_BATCH)
+  ParticleSystem& p = particles_;
+  std::vector<NeighborBlock>& blocks = neighbors_.blocks();
+  const std::size_t n_blocks = blocks.size();
+  LinearPairState state{p.x.data(),
+                        p.y.data(),
+                        p.z.data(),
+                        p.vx.data(),
+                        p.vy.data(),
+                        p.vz.data(),
+                        p.wx.data(),
+                        p.wy.data(),
+                        p.wz.data(),
+                        p.radius.data(),
+                        p.stiffness.data(),
+                        p.mass.data(),
+                        &domain_.shift_vector(0).x,
+                        p.size(),
+                        dt_,
+                        zeta_,
+                        contact_.friction,
+                        contact_.shear_normal_ratio,
+                        std::sqrt(contact_.shear_normal_ratio)};
+  const double dt = dt_;
+  std::uint8_t* bond_broken = bonds_.broken.data();
+  BondState* bond_state = bonds_.state.data();
+  const BondProperties* bond_properties = bonds_.properties.data();
+#pragma omp parallel
+  {
+    const int t = omp_get_thread_num();
+    const ForceSink sink = thread_sink(t, p, buffers_);
+    auto& failures = bond_failures_[static_cast<std::size_t>(t)];
+    std::size_t contacts = 0;
+    LinearPairLoads loads;
+#pragma omp for schedule(static)
+    for (std::size_t b = 0; b < n_blocks; ++b) {
+      NeighborBlock& blk = blocks[b];
+      const std::uint32_t* bond_of = kBonded ? bond_of_entry_[b].data() : nullptr;
+      const std::uint32_t count = static_cast<std::uint32_t>(blk.end - blk.begin);
+      const std::uint32_t first = blk.start[0], end = blk.start[count];
+      std::uint32_t cursor = 0;  // owner of the batch's first entry (entry_owners)
+      std::size_t current = blk.begin;
+      // The force on i is summed over its consecutive entries and added once.
+      Vec3 fi{0, 0, 0}, ti{0, 0, 0};
+      alignas(32) std::uint32_t owner[8];
+      for (std::uint32_t k = first; k < end; k += 8) {
+        const int lanes = static_cast<int>(std::min<std::uint32_t>(8, end - k));
+        const __m256i owners = entry_owners(blk.start.data(), count, k, lanes, cursor);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(owner), owners);
+        __mmask8 bonded = 0;
+        if constexpr (kBonded)
+          for (int l = 0; l < lanes; ++l) {
+            const std::uint32_t bond = bond_of[k + static_cast<std::uint32_t>(l)];
+            if (bond != kNoBond && !bond_broken[bond])
+              bonded = static_cast<__mmask8>(bonded | (1u << l));
+          }
+        // Entries are sorted by owner: the first lane's is the lowest, the last lane's (now the
+        // cursor) the highest.
+        linear_pair_batch<kBonded>(state, static_cast<std::uint32_t>(blk.begin), owners, owner[0],
+                                   cursor, &blk.partner[k], &blk.shift[k], &blk.shear[k], lanes,
+                                   loads, bonded);
+        for (unsigned m = loads.active; m != 0; m &= m - 1) {
+          const int l = __builtin_ctz(m);
+          const std::size_t i = blk.begin + owner[l];
+          if (i != current) {
+            sink.add(current, fi, ti);
+            current = i;
+            fi = ti = Vec3{0, 0, 0};
+          }
+          Vec3 f{loads.fx[l], loads.fy[l], loads.fz[l]};
+          Vec3 t_i{loads.tix[l], loads.tiy[l], loads.tiz[l]};
+          Vec3 t_j{loads.tjx[l], loads.tjy[l], loads.tjz[l]};
+          if constexpr (kBonded) {
+            if (bonded & (1u << l)) {
+              // The parallel bond of the pair, as the scalar loop (pair_force_loop).
+              const std::uint32_t bond = bond_of[k + static_cast<std::uint32_t>(l)];
+              const Vec3 nrm{loads.nx[l], loads.ny[l], loads.nz[l]};
+              BondState& st = bond_state[bond];
+              const BondFailure mode = parallel_bond_update(
+                  bond_properties[bond], nrm, Vec3{loads.vx[l], loads.vy[l], loads.vz[l]},
+                  Vec3{loads.wx[l], loads.wy[l], loads.wz[l]}, dt, st);
+              if (mode != BondFailure::none) {
+                bond_broken[bond] = 1;
+                failures.emplace_back(bond, mode);
+              } else {
+                const Vec3 f_bond = parallel_bond_force(st, nrm);
+                const Vec3 m_bond = parallel_bond_moment(st, nrm);
+                const Vec3 nxf = cross(nrm, f_bond);
+                f += f_bond;
+                t_i += loads.ai[l] * nxf + m_bond;
+                t_j += loads.aj[l] * nxf - m_bond;
+              }
+            }
+          }
+          fi += f;
+          ti += t_i;
+          sink.add(blk.partner[k + static_cast<std::uint32_t>(l)], -f, t_j);
+        }
+        contacts += static_cast<std::size_t>(__builtin_popcount(loads.touching));
+      }
+      if (end > first)
+        sink.add(current, fi, ti);
+    }
+    sums_[static_cast<std::size_t>(t)].contacts += contacts;
+  }
+  return true;
+#else
+  return false;
+#endif
 }
 
 template <bool kEnergy>
@@ -877,58 +1005,83 @@ void Simulation::integrate_impl() {
     const NeighborList& nl = neighbors_;
     const bool track = nl.built_for(n);
     double disp2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : disp2)
-    for (std::size_t i = 0; i < n; ++i) {
-      double f0 = fx[i], f1 = fy[i], f2 = fz[i], m0 = tx[i], m1 = ty[i], m2 = tz[i];
-      for (std::size_t b = 0; b < nb; ++b) {
-        double* buf = buffers_[b].data();
-        f0 += buf[i];
-        f1 += buf[n + i];
-        f2 += buf[2 * n + i];
-        m0 += buf[3 * n + i];
-        m1 += buf[4 * n + i];
-        m2 += buf[5 * n + i];
-        buf[i] = buf[n + i] = buf[2 * n + i] = 0.0;
-        buf[3 * n + i] = buf[4 * n + i] = buf[5 * n + i] = 0.0;
+    // The other threads' contact sums first, so that the update below is one loop without
+    // branches that the compiler turns into vector lanes.
+    if (nb > 0) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t b = 0; b < nb; ++b) {
+          double* buf = buffers_[b].data();
+          fx[i] += buf[i];
+          fy[i] += buf[n + i];
+          fz[i] += buf[2 * n + i];
+          tx[i] += buf[3 * n + i];
+          ty[i] += buf[4 * n + i];
+          tz[i] += buf[5 * n + i];
+          buf[i] = buf[n + i] = buf[2 * n + i] = 0.0;
+          buf[3 * n + i] = buf[4 * n + i] = buf[5 * n + i] = 0.0;
+        }
       }
-      const std::uint8_t fl = flags[i];
-      if (fl & flag_removed)
-        continue;
-      if (fl & flag_fixed) {
-        px[i] += vx[i] * dt;
-        py[i] += vy[i] * dt;
-        pz[i] += vz[i] * dt;
-        fx[i] = f0;
-        fy[i] = f1;
-        fz[i] = f2;
-        continue;
-      }
-      f0 += mass[i] * g.x;  // Eq. 3.6: contact + external (fluid) + gravity
-      f1 += mass[i] * g.y;
-      f2 += mass[i] * g.z;
-      if (ext) {
-        f0 += p.efx[i];
-        f1 += p.efy[i];
-        f2 += p.efz[i];
-      }
-      vx[i] = damped(vx[i], f0, im[i]);
-      vy[i] = damped(vy[i], f1, im[i]);
-      vz[i] = damped(vz[i], f2, im[i]);
-      wx[i] = damped(wx[i], m0, ii[i]);
-      wy[i] = damped(wy[i], m1, ii[i]);
-      wz[i] = damped(wz[i], m2, ii[i]);
-      px[i] += vx[i] * dt;
-      py[i] += vy[i] * dt;
-      pz[i] += vz[i] * dt;
-      if (track)
-        disp2 = std::max(disp2, nl.displacement_squared(i, px[i], py[i], pz[i]));
-      fx[i] = f0;
-      fy[i] = f1;
-      fz[i] = f2;
-      tx[i] = m0;
-      ty[i] = m1;
-      tz[i] = m2;
     }
+    const double* __restrict efx = ext ? p.efx.data() : nullptr;
+    const double* __restrict efy = ext ? p.efy.data() : nullptr;
+    const double* __restrict efz = ext ? p.efz.data() : nullptr;
+    const NeighborList::BuildPositions built = nl.build_positions();
+    // Free particles are integrated, fixed ones keep their velocity and spin and move with it,
+    // removed ones stay; the force arrays keep the resultant (Eq. 3.6) of the free particles and
+    // the contact force of the others. Written without branches, in one variant per case, so
+    // that the compiler puts it in vector lanes.
+    const auto update = [&](auto track_case, auto external_case) {
+      constexpr bool kTrack = decltype(track_case)::value;
+      constexpr bool kExternal = decltype(external_case)::value;
+      double largest = 0.0;
+#pragma omp parallel for simd schedule(static) reduction(max : largest)
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint8_t fl = flags[i];
+        const bool removed = (fl & flag_removed) != 0;
+        const bool free = (fl & (flag_removed | flag_fixed)) == 0;
+        double f0 = fx[i] + mass[i] * g.x;  // Eq. 3.6: contact + external (fluid) + gravity
+        double f1 = fy[i] + mass[i] * g.y;
+        double f2 = fz[i] + mass[i] * g.z;
+        if constexpr (kExternal) {
+          f0 += efx[i];
+          f1 += efy[i];
+          f2 += efz[i];
+        }
+        const double ux = free ? damped(vx[i], f0, im[i]) : vx[i];
+        const double uy = free ? damped(vy[i], f1, im[i]) : vy[i];
+        const double uz = free ? damped(vz[i], f2, im[i]) : vz[i];
+        wx[i] = free ? damped(wx[i], tx[i], ii[i]) : wx[i];
+        wy[i] = free ? damped(wy[i], ty[i], ii[i]) : wy[i];
+        wz[i] = free ? damped(wz[i], tz[i], ii[i]) : wz[i];
+        vx[i] = ux;
+        vy[i] = uy;
+        vz[i] = uz;
+        const double qx = removed ? px[i] : px[i] + ux * dt;
+        const double qy = removed ? py[i] : py[i] + uy * dt;
+        const double qz = removed ? pz[i] : pz[i] + uz * dt;
+        px[i] = qx;
+        py[i] = qy;
+        pz[i] = qz;
+        if constexpr (kTrack) {
+          // NeighborList::displacement_squared, for the free particles.
+          const double dx = qx - built.origin.x - built.x0[i];
+          const double dy = qy - built.origin.y - built.y0[i];
+          const double dz = qz - built.origin.z - built.z0[i];
+          largest = std::max(largest, free ? dx * dx + dy * dy + dz * dz : 0.0);
+        }
+        fx[i] = free ? f0 : fx[i];
+        fy[i] = free ? f1 : fy[i];
+        fz[i] = free ? f2 : fz[i];
+      }
+      return largest;
+    };
+    using yes = std::true_type;
+    using no = std::false_type;
+    if (track)
+      disp2 = ext ? update(yes{}, yes{}) : update(yes{}, no{});
+    else
+      disp2 = ext ? update(no{}, yes{}) : update(no{}, no{});
     // Fixed particles move too; they are few, checked here.
     for (std::size_t i = 0; i < n && track; ++i)
       if (flags[i] & flag_fixed)

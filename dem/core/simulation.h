@@ -132,6 +132,14 @@ class Simulation : public Checkpointable {
 
   void set_threads(int n_threads);
   int threads() const { return n_threads_; }
+  /// Whether the plain linear case (no bonds, rolling, extension or energy terms) may use the
+  /// eight-lane contact loop where this build has it (contact/linear_pair_batch.h); on by
+  /// default, off gives the scalar loop (the two agree to round-off).
+  /// Contact/pair loop: the linear law eight entries at a time where possible.
+  void set_batched_contacts(bool on) { contact_.vector_pair_loop = on; }
+  bool batched_contacts() const { return contact_.vector_pair_loop; }
+  /// Whether this build has the eight-lane loop (AVX-512).
+  static bool vector_pair_loop_built();
   void enable_energy(bool on);
   bool energy_enabled() const { return energy_on_; }
   const EnergyBudget& energy() const { return energy_; }
@@ -199,6 +207,11 @@ class Simulation : public Checkpointable {
   void dispatch_pair_force_loop();
   template <ContactLaw L, bool kEnergy, bool kRolling, bool kBonded>
   void pair_force_loop();
+  /// The linear law without rolling, extension or energy terms, eight entries at a time
+  /// (contact/linear_pair_batch.h), with the listed bonds updated per entry (kBonded); false
+  /// when this build cannot use it.
+  template <bool kBonded>
+  bool batched_pair_force_loop();
   template <bool kEnergy>
   void compute_bond_forces();
   /// Finds the neighbour-list entry of every intact bond (bond_of_entry_), or lists the bond in

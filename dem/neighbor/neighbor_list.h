@@ -58,6 +58,13 @@ class NeighborList {
     return dx * dx + dy * dy + dz * dz;
   }
   bool built_for(std::size_t n_particles) const { return built_n_ == n_particles && built_; }
+  /// The positions of the last build as displacement_squared() reads them, for loops that
+  /// compute it in vector lanes.
+  struct BuildPositions {
+    const float *x0, *y0, *z0;
+    Vec3 origin;
+  };
+  BuildPositions build_positions() const { return {x0_.data(), y0_.data(), z0_.data(), origin_}; }
 
   std::size_t n_pairs() const;
   std::size_t n_builds() const { return n_builds_; }

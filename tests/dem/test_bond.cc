@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "dem/contact/parallel_bond.h"
 #include "dem/core/simulation.h"
@@ -26,9 +27,20 @@ BondParameters bond_parameters(double sigma_c, double tau_c, double lambda) {
   return b;
 }
 
+// The contact loop of the bonded-pair tests: the scalar loop, or the eight-lane one with the
+// bonds updated per lane (Contact/pair loop; where the build has no eight-lane loop, both runs
+// take the scalar one).
+bool use_vector_loop = false;
+
+class BondedPair : public ::testing::TestWithParam<bool> {
+ protected:
+  void SetUp() override { use_vector_loop = GetParam(); }
+};
+
 // Two touching spheres on x, both fixed (kinematics prescribed), bonded.
 void two_bonded_spheres(Simulation& sim, const BondParameters& b) {
   testing::make_undamped(sim);
+  sim.set_batched_contacts(use_vector_loop);
   sim.add_particle({0, 0, 0}, kR, 2650);
   sim.add_particle({2 * kR, 0, 0}, kR, 2650);
   sim.particles().flags[0] |= flag_fixed;
@@ -45,7 +57,7 @@ double rel(double a, double b) {
 // The bond is updated in the contact loop while its pair is in the neighbour list and in a loop
 // of its own once the grains have moved apart by more than the list's cutoff: the force follows
 // the closed form on both sides of that hand-over.
-TEST(ParallelBond, TensionBeyondTheNeighbourCutoff) {
+TEST_P(BondedPair, TensionBeyondTheNeighbourCutoff) {
   const double lambda = 0.5, rb = lambda * kR, area = M_PI * rb * rb;
   Simulation sim;
   two_bonded_spheres(sim, bond_parameters(1e300, 1e300, lambda));
@@ -67,7 +79,7 @@ TEST(ParallelBond, TensionBeyondTheNeighbourCutoff) {
   EXPECT_EQ(sim.bonds().broken[0], 0);
 }
 
-TEST(ParallelBond, PureTension) {
+TEST_P(BondedPair, PureTension) {
   const double lambda = 0.8, v = 0.01;  // each sphere moves apart at v
   const double rb = lambda * kR, area = M_PI * rb * rb;
   // Strength reached half-way through step 100.5 of the separation 2 v dt per step.
@@ -97,7 +109,7 @@ TEST(ParallelBond, PureTension) {
   EXPECT_EQ(sim.particles().fx[0], 0.0);  // no bond and no contact left
 }
 
-TEST(ParallelBond, PureShear) {
+TEST_P(BondedPair, PureShear) {
   const double lambda = 1.0, v = 0.01;
   const double rb = lambda * kR, area = M_PI * rb * rb;
   const double tau_c = kKs * 2.0 * v * kDt * 50.5;
@@ -120,7 +132,7 @@ TEST(ParallelBond, PureShear) {
   EXPECT_EQ(sim.bonds().breaks[0].mode, BondFailure::shear);
 }
 
-TEST(ParallelBond, PureBending) {
+TEST_P(BondedPair, PureBending) {
   const double lambda = 0.5, w = 2.0;  // rad/s, opposite spins about y
   const double rb = lambda * kR, inertia = M_PI * std::pow(rb, 4) / 4.0;
   const double sigma_c = kKn * rb * 2.0 * w * kDt * 80.5;  // sigma_max = kn_bar R_bar theta
@@ -144,7 +156,7 @@ TEST(ParallelBond, PureBending) {
   EXPECT_EQ(sim.bonds().breaks[0].mode, BondFailure::tension);
 }
 
-TEST(ParallelBond, PureTwisting) {
+TEST_P(BondedPair, PureTwisting) {
   const double lambda = 1.0, w = 2.0;  // opposite spins about the bond axis x
   const double rb = lambda * kR, polar = M_PI * std::pow(rb, 4) / 2.0;
   const double tau_c = kKs * rb * 2.0 * w * kDt * 60.5;  // tau_max = ks_bar R_bar theta
@@ -169,11 +181,12 @@ TEST(ParallelBond, PureTwisting) {
 // A bonded pair in contact: the bond and the contact spring act together, and each sphere gets
 // the sum of their forces and the torque of that sum about its centre, a (n x F) with a its
 // distance from the contact plane.
-TEST(ParallelBond, BondAndContactInShearAddTheirForcesAndTorques) {
+TEST_P(BondedPair, BondAndContactInShearAddTheirForcesAndTorques) {
   const double lambda = 0.5, v = 0.01, overlap = 1.0e-6;
   const double rb = lambda * kR, area = M_PI * rb * rb;
   Simulation sim;
   testing::make_undamped(sim);
+  sim.set_batched_contacts(use_vector_loop);
   sim.contact().contact_modulus = 1.0e8;  // k = 4 R E_c per sphere (Eq. 4.31), in series
   sim.contact().shear_normal_ratio = 0.5;
   sim.contact().friction = 1.0e6;  // no slip
@@ -212,6 +225,12 @@ TEST(ParallelBond, BondAndContactInShearAddTheirForcesAndTorques) {
     EXPECT_LT(rel(p.tz[1], a * fs), 1e-6) << "step " << k;
   }
 }
+
+std::string loop_name(const ::testing::TestParamInfo<bool>& loop) {
+  return loop.param ? "vector" : "scalar";
+}
+
+INSTANTIATE_TEST_SUITE_P(ScalarAndVectorLoop, BondedPair, ::testing::Bool(), loop_name);
 
 TEST(ParallelBond, CompressionReducesTension) {
   BondProperties b;

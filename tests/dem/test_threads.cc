@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <set>
 
@@ -35,20 +36,57 @@ void lattice(Simulation& sim, int n, std::uint64_t seed) {
       }
 }
 
-std::vector<double> run(int threads, int steps) {
+/// Bonds on about 30 % of the contacts, weak enough that some break within the run.
+BondParameters lattice_bonds() {
+  BondParameters b;
+  b.normal_stiffness = b.shear_stiffness = 1.4e7 / (M_PI * kR * kR);  // as the contact
+  b.normal_strength = b.shear_strength = 2.0e7;  // Pa: about 40 % break within the run
+  b.radius_multiplier_min = 0.5;
+  b.radius_multiplier_max = 1.0;
+  b.degree_of_bonding = 0.3;
+  return b;
+}
+
+struct RunOptions {
+  bool batched = true;
+  bool bonded = false;
+};
+
+/// Positions, velocity x and spin z of every sphere after `steps`, then the number of bonds
+/// intact.
+std::vector<double> run(int threads, int steps, RunOptions options = {}) {
   Simulation sim;
   lattice(sim, 10, 7);
   sim.set_threads(threads);
+  sim.set_batched_contacts(options.batched);
   const double m = 2650 * 4.0 / 3.0 * M_PI * kR * kR * kR;
   sim.integration().time_step = 0.2 * std::sqrt(m / 1.4e7);  // as the benchmark
   sim.setup();
+  if (options.bonded)
+    sim.bond_contacts(lattice_bonds(), 11);
   sim.step(steps);
   std::vector<double> out;
   const auto& p = sim.particles();
   for (std::size_t i = 0; i < p.size(); ++i)
     for (double v : {p.x[i], p.y[i], p.z[i], p.vx[i], p.wz[i]})
       out.push_back(v);
+  out.push_back(static_cast<double>(sim.bonds().n_intact()));
   return out;
+}
+
+struct Differences {
+  double position = 0.0, velocity = 0.0, spin = 0.0;
+};
+
+Differences largest_differences(const std::vector<double>& a, const std::vector<double>& b) {
+  Differences d;
+  for (std::size_t k = 0; k + 5 <= a.size(); k += 5) {
+    for (int c = 0; c < 3; ++c)
+      d.position = std::max(d.position, std::abs(a[k + c] - b[k + c]));
+    d.velocity = std::max(d.velocity, std::abs(a[k + 3] - b[k + 3]));
+    d.spin = std::max(d.spin, std::abs(a[k + 4] - b[k + 4]));
+  }
+  return d;
 }
 
 TEST(Threads, SameThreadCountIsBitIdentical) {
@@ -58,14 +96,44 @@ TEST(Threads, SameThreadCountIsBitIdentical) {
 TEST(Threads, OneAndTwoThreadsAgreeWithinRoundOff) {
   const std::vector<double> a = run(1, 300), b = run(2, 300);
   ASSERT_EQ(a.size(), b.size());
-  double worst_position = 0.0, worst_velocity = 0.0;
-  for (std::size_t k = 0; k < a.size(); k += 5) {
-    for (int c = 0; c < 3; ++c)
-      worst_position = std::max(worst_position, std::abs(a[k + c] - b[k + c]));
-    worst_velocity = std::max(worst_velocity, std::abs(a[k + 3] - b[k + 3]));
-  }
-  EXPECT_LT(worst_position, 1e-12 * kR);   // round-off only: 1e-12 of a radius
-  EXPECT_LT(worst_velocity, 1e-9 * 0.01);  // 1e-9 of the initial speed
+  const Differences d = largest_differences(a, b);
+  EXPECT_LT(d.position, 1e-12 * kR);   // round-off only: 1e-12 of a radius
+  EXPECT_LT(d.velocity, 1e-9 * 0.01);  // 1e-9 of the initial speed
+}
+
+TEST(Threads, EightLaneContactLoopAgreesWithTheScalarOneWithinRoundOff) {
+  // The same contacts (sliding and sticking, across the periodic faces, list tails shorter than
+  // eight) through contact/linear_pair_batch.h and through the scalar kernels; where this build
+  // has no eight-lane loop both runs take the scalar one.
+  const std::vector<double> a = run(1, 300), b = run(1, 300, {false, false});
+  ASSERT_EQ(a.size(), b.size());
+  const Differences d = largest_differences(a, b);
+  EXPECT_LT(d.position, 1e-12 * kR);
+  EXPECT_LT(d.velocity, 1e-9 * 0.01);
+  EXPECT_LT(d.spin, 1e-9 * 0.01 / kR);
+  std::printf("largest differences: position %.3g m, velocity %.3g m/s, spin %.3g 1/s\n",
+              d.position, d.velocity, d.spin);
+}
+
+TEST(Threads, EightLaneBondedLoopAgreesWithTheScalarOneWithinRoundOff) {
+  // Parallel bonds on 30 % of the contacts, updated per lane after the eight-lane contact law;
+  // bonded pairs that do not touch, and bonds that break during the run, included. The same
+  // bonds break in both loops.
+  const std::vector<double> a = run(1, 300, {true, true}), b = run(1, 300, {false, true});
+  ASSERT_EQ(a.size(), b.size());
+  const double intact = a.back(), bonded = run(1, 0, {false, true}).back();
+  std::printf("bonds: %.0f at the start, %.0f intact after 300 steps (scalar loop: %.0f)\n", bonded,
+              intact, b.back());
+  EXPECT_EQ(intact, b.back());
+  EXPECT_GT(bonded, 500.0);   // about 30 % of the lattice's contacts
+  EXPECT_LT(intact, bonded);  // some broke
+  EXPECT_GT(intact, 0.3 * bonded);
+  const Differences d = largest_differences(a, b);
+  EXPECT_LT(d.position, 1e-12 * kR);
+  EXPECT_LT(d.velocity, 1e-9 * 0.01);
+  EXPECT_LT(d.spin, 1e-9 * 0.01 / kR);
+  std::printf("largest differences: position %.3g m, velocity %.3g m/s, spin %.3g 1/s\n",
+              d.position, d.velocity, d.spin);
 }
 
 TEST(NeighborList, MatchesBruteForceInPeriodicBox) {
@@ -166,7 +234,8 @@ TEST(Reorder, SpatialRenumberingKeepsTheTrajectory) {
   }
   EXPECT_LT(worst, 1e-12 * 0.5e-3);
   std::size_t moved = 0;
-  for (std::size_t id = 0; id < where.size(); ++id) moved += where[id] != id ? 1 : 0;
+  for (std::size_t id = 0; id < where.size(); ++id)
+    moved += where[id] != id ? 1 : 0;
   EXPECT_GT(moved, where.size() / 2);  // the renumbering did move particles
 }
 
