@@ -17,7 +17,8 @@ namespace {
 void usage() {
   std::cerr << "usage: sandbridge bench dem --particles N --steps S --threads T [--bonded]\n"
                "                            --output DIR [--packing FILE] [--write-packing FILE]"
-               " [--seed K]\n";
+               " [--seed K]\n"
+               "                            [--pair-loop vector|scalar]   (default vector)\n";
 }
 
 long parse_long(const std::string& flag, const std::string& text, long lower) {
@@ -39,7 +40,8 @@ void write_atomically(const std::filesystem::path& path, const std::string& text
   {
     std::ofstream f(tmp);
     f << text;
-    if (!f) throw std::runtime_error("cannot write " + tmp.string());
+    if (!f)
+      throw std::runtime_error("cannot write " + tmp.string());
   }
   std::filesystem::rename(tmp, path);
 }
@@ -53,7 +55,8 @@ int run_bench_dem(int argc, char** argv) {
     for (int k = 0; k < argc; ++k) {
       const std::string a = argv[k];
       auto value = [&]() -> std::string {
-        if (k + 1 >= argc) throw dem::InputError(a, "", "a value after the flag");
+        if (k + 1 >= argc)
+          throw dem::InputError(a, "", "a value after the flag");
         return argv[++k];
       };
       if (a == "--particles")
@@ -64,7 +67,12 @@ int run_bench_dem(int argc, char** argv) {
         q.threads = static_cast<int>(parse_long(a, value(), 1));
       else if (a == "--bonded")
         q.bonded = true;
-      else if (a == "--output")
+      else if (a == "--pair-loop") {
+        const std::string loop = value();
+        if (loop != "vector" && loop != "scalar")
+          throw dem::InputError(a, loop, "vector or scalar");
+        q.vector_pair_loop = loop == "vector";
+      } else if (a == "--output")
         output = value();
       else if (a == "--packing")
         q.packing_file = value();
@@ -78,7 +86,8 @@ int run_bench_dem(int argc, char** argv) {
       } else
         throw dem::InputError(a, a, "one of the flags listed by --help");
     }
-    if (output.empty()) throw dem::InputError("--output", "", "an output folder");
+    if (output.empty())
+      throw dem::InputError("--output", "", "an output folder");
   } catch (const dem::InputError& e) {
     std::cerr << "bench dem: " << e.what() << "\n";
     usage();
@@ -96,6 +105,7 @@ int run_bench_dem(int argc, char** argv) {
     json += "  \"n_particles\": " + std::to_string(r.n_particles) + ",\n";
     json += "  \"n_steps\": " + std::to_string(r.n_steps) + ",\n";
     json += "  \"bonded\": " + std::string(r.bonded ? "true" : "false") + ",\n";
+    json += "  \"pair_loop\": \"" + r.pair_loop + "\",\n";
     json += "  \"n_bonds\": " + std::to_string(r.n_bonds) + ",\n";
     json += "  \"time_step_s\": " + json_number(r.time_step) + ",\n";
     json += "  \"step_seconds\": " + json_number(r.step_seconds) + ",\n";
@@ -109,6 +119,7 @@ int run_bench_dem(int argc, char** argv) {
     std::printf("%-28s %14ld\n", "steps", r.n_steps);
     std::printf("%-28s %14d\n", "threads", r.threads);
     std::printf("%-28s %14s\n", "bonded", r.bonded ? "yes" : "no");
+    std::printf("%-28s %14s\n", "pair loop", r.pair_loop.c_str());
     std::printf("%-28s %14.4g\n", "time step [s]", r.time_step);
     std::printf("%-28s %14.4g\n", "particle-steps per second", r.particle_steps_per_second);
     std::printf("%-28s %14.1f\n", "bytes per particle", r.bytes_per_particle);

@@ -3,7 +3,10 @@
 # atom_style sphere, periodic box) on the same packing and time step.
 #
 #   apps/bench/lammps_side_by_side.sh            # N=20000, 2000 steps, 3 runs of each
-#   N=100000 STEPS=1000 RUNS=3 apps/bench/lammps_side_by_side.sh
+#   N=100000 STEPS=500 RUNS=3 apps/bench/lammps_side_by_side.sh
+#
+# sandbridge runs twice per configuration: with the eight-lane contact loop (`--pair-loop
+# vector`) and with the scalar loop of the case files (`--pair-loop scalar`).
 #
 # SANDBRIDGE_BENCH is the command that runs our benchmark (default: `sandbridge bench dem` when
 # sandbridge is on PATH, else build/*/tests/dem/dem_bench_standalone). LAMMPS comes from Debian
@@ -95,29 +98,33 @@ print(f"lammps,{ranks},{run},{int(n) * int(s) / float(t):.6g},"
 PY
 }
 
-ours_run() {  # threads run [--bonded]
-  local dir="$OUT/sandbridge-$1-$2${3:+-bonded}"
+ours_run() {  # threads run name [flags...]: name labels the row (sandbridge, -bonded, -scalar)
+  local threads=$1 run=$2 name=$3
+  shift 3
+  local dir="$OUT/$name-$threads-$run"
   /usr/bin/time -f "%M" -o "$dir.rss" \
-    $SANDBRIDGE_BENCH --particles "$N" --steps "$STEPS" --threads "$1" --packing "$OUT/packing.data" \
-    --output "$dir" ${3:-} > "$dir.log"
-  python3 - "$dir/summary.json" "$dir.rss" "$1" "$2" "${3:+bonded}" >> "$OUT/results.csv" << 'PY'
+    $SANDBRIDGE_BENCH --particles "$N" --steps "$STEPS" --threads "$threads" \
+    --packing "$OUT/packing.data" --output "$dir" "$@" > "$dir.log"
+  python3 - "$dir/summary.json" "$dir.rss" "$threads" "$run" "$name" >> "$OUT/results.csv" << 'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
 rss_kb = float(open(sys.argv[2]).read().split()[-1])
-name = "sandbridge" + ("-bonded" if sys.argv[5] else "")
-print(f"{name},{sys.argv[3]},{sys.argv[4]},{s['particle_steps_per_second']:.6g},"
+print(f"{sys.argv[5]},{sys.argv[3]},{sys.argv[4]},{s['particle_steps_per_second']:.6g},"
       f"{s['bytes_per_particle']:.1f},{rss_kb / 1024:.1f}")
 PY
 }
 
+# sandbridge runs the eight-lane contact loop (`--pair-loop vector`, its default) and, for
+# comparison, the scalar loop the case files use (`Contact/pair loop`).
 for run in $(seq 1 "$RUNS"); do
   echo "run $run of $RUNS"
-  ours_run 1 "$run"
-  lammps_run 1 "$run"
-  ours_run 2 "$run"
-  lammps_run 2 "$run"
-  ours_run 1 "$run" --bonded
-  ours_run 2 "$run" --bonded
+  for threads in 1 2; do
+    ours_run "$threads" "$run" sandbridge --pair-loop vector
+    ours_run "$threads" "$run" sandbridge-scalar --pair-loop scalar
+    lammps_run "$threads" "$run"
+    ours_run "$threads" "$run" sandbridge-bonded --pair-loop vector --bonded
+    ours_run "$threads" "$run" sandbridge-bonded-scalar --pair-loop scalar --bonded
+  done
 done
 
 python3 - "$OUT/results.csv" "$N" "$STEPS" << 'PY'
@@ -127,9 +134,9 @@ groups = {}
 for r in rows:
     groups.setdefault((r["code"], r["threads_or_ranks"]), []).append(r)
 print(f"\nN = {sys.argv[2]}, {sys.argv[3]} steps, medians of {len(next(iter(groups.values())))} runs")
-print(f"{'code':18s} {'threads/ranks':>13s} {'particle-steps/s':>17s} {'bytes/particle':>15s} {'max RSS [MB]':>13s}")
+print(f"{'code':26s} {'threads/ranks':>13s} {'particle-steps/s':>17s} {'bytes/particle':>15s} {'max RSS [MB]':>13s}")
 for (code, t), g in sorted(groups.items()):
     med = lambda k: statistics.median(float(x[k]) for x in g)
-    print(f"{code:18s} {t:>13s} {med('particle_steps_per_second'):17.4g} "
+    print(f"{code:26s} {t:>13s} {med('particle_steps_per_second'):17.4g} "
           f"{med('bytes_per_particle'):15.1f} {med('max_rss_mb'):13.1f}")
 PY

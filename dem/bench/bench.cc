@@ -92,6 +92,8 @@ BenchResult run_dem_benchmark(const BenchRequest& q) {
   {
     Simulation sim;
     sim.set_threads(q.threads);
+    sim.set_batched_contacts(q.vector_pair_loop);
+    r.pair_loop = q.vector_pair_loop && Simulation::vector_pair_loop_built() ? "vector" : "scalar";
     const double L = packing.box;
     sim.domain().set({0, 0, 0}, {L, L, L}, {true, true, true});
     sim.contact().law = ContactLaw::linear;

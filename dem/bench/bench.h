@@ -12,9 +12,10 @@ struct BenchRequest {
   std::size_t n_particles = 20000;
   long n_steps = 1000;
   int threads = 1;
-  bool bonded = false;        ///< bond every contact (parallel bonds, no breakage)
-  std::string packing_file;   ///< LAMMPS data file to use instead of generating a packing
-  std::string write_packing;  ///< if set, write the packing used to this LAMMPS data file
+  bool bonded = false;           ///< bond every contact (parallel bonds, no breakage)
+  bool vector_pair_loop = true;  ///< Contact/pair loop = vector (where the build has it)
+  std::string packing_file;      ///< LAMMPS data file to use instead of generating a packing
+  std::string write_packing;     ///< if set, write the packing used to this LAMMPS data file
   std::uint64_t seed = 1;
   double skin_fraction = 0.05;  ///< Verlet skin / diameter
 };
@@ -27,6 +28,7 @@ struct BenchResult {
   std::size_t n_particles = 0;
   long n_steps = 0;
   bool bonded = false;
+  std::string pair_loop;  ///< the contact loop that ran: "vector" or "scalar"
   std::size_t n_bonds = 0;
   double time_step = 0.0;         ///< s
   double step_seconds = 0.0;      ///< wall time of the stepping

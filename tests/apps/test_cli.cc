@@ -179,3 +179,27 @@ TEST_F(Cli, VerifyPassesAndNamesUnknownCases) {
   EXPECT_NE(r.output.find("1 passed, 0 failed"), std::string::npos) << r.output;
   expect_rejected(run_cli("verify risnes-thesys"), {"did you mean 'risnes-thesis'"});
 }
+
+TEST_F(Cli, BenchRecordsItsContactLoopAndRejectsAnUnknownOne) {
+  const fs::path out = dir_ / "bench";
+  expect_rejected(run_cli("bench dem --particles 200 --steps 2 --threads 1 --pair-loop fastest "
+                          "--output " +
+                          out.string()),
+                  {"--pair-loop", "fastest", "vector or scalar"});
+  for (const char* loop : {"scalar", "vector"}) {
+    const auto r = run_cli("bench dem --particles 200 --steps 20 --threads 1 --pair-loop " +
+                           std::string(loop) + " --output " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    std::ifstream in(out / "summary.json");
+    const nlohmann::json s = nlohmann::json::parse(in);
+    const std::string ran = s["pair_loop"].get<std::string>();
+    // The vector loop runs where the build has it; otherwise the scalar one, and it says so.
+    if (std::string(loop) == "scalar") {
+      EXPECT_EQ(ran, "scalar");
+    } else {
+      EXPECT_TRUE(ran == "vector" || ran == "scalar") << ran;
+    }
+    EXPECT_EQ(s["n_steps"].get<long>(), 20);
+    EXPECT_GT(s["particle_steps_per_second"].get<double>(), 0.0);
+  }
+}
