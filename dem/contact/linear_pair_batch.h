@@ -366,21 +366,23 @@ template <bool kBonded = false>
 
   // The force acts at the contact point: torques a_i n x f on i and a_j n x f on j.
   const V3 nxf = cross(n, f);
+  // A bond holds spheres that do not touch: their contact loads are zero. Without bonds every
+  // lane used is a contact.
+  const __mmask8 loaded = kBonded ? touching : static_cast<__mmask8>(0xff);
+  const auto put = [loaded](double* to, __m512d v) {
+    _mm512_store_pd(to, _mm512_maskz_mov_pd(loaded, v));
+  };
+  put(out.fx, f.x);
+  put(out.fy, f.y);
+  put(out.fz, f.z);
+  put(out.tix, _mm512_mul_pd(ai, nxf.x));
+  put(out.tiy, _mm512_mul_pd(ai, nxf.y));
+  put(out.tiz, _mm512_mul_pd(ai, nxf.z));
+  put(out.tjx, _mm512_mul_pd(aj, nxf.x));
+  put(out.tjy, _mm512_mul_pd(aj, nxf.y));
+  put(out.tjz, _mm512_mul_pd(aj, nxf.z));
   if constexpr (kBonded) {
-    // A bond holds spheres that do not touch: their contact loads are zero.
     const V3 w_rel{_mm512_sub_pd(wi.x, wj.x), _mm512_sub_pd(wi.y, wj.y), _mm512_sub_pd(wi.z, wj.z)};
-    const auto put = [touching](double* to, __m512d v) {
-      _mm512_store_pd(to, _mm512_maskz_mov_pd(touching, v));
-    };
-    put(out.fx, f.x);
-    put(out.fy, f.y);
-    put(out.fz, f.z);
-    put(out.tix, _mm512_mul_pd(ai, nxf.x));
-    put(out.tiy, _mm512_mul_pd(ai, nxf.y));
-    put(out.tiz, _mm512_mul_pd(ai, nxf.z));
-    put(out.tjx, _mm512_mul_pd(aj, nxf.x));
-    put(out.tjy, _mm512_mul_pd(aj, nxf.y));
-    put(out.tjz, _mm512_mul_pd(aj, nxf.z));
     _mm512_store_pd(out.nx, n.x);
     _mm512_store_pd(out.ny, n.y);
     _mm512_store_pd(out.nz, n.z);
@@ -392,17 +394,7 @@ template <bool kBonded = false>
     _mm512_store_pd(out.wz, w_rel.z);
     _mm512_store_pd(out.ai, ai);
     _mm512_store_pd(out.aj, aj);
-    return;
   }
-  _mm512_store_pd(out.fx, f.x);
-  _mm512_store_pd(out.fy, f.y);
-  _mm512_store_pd(out.fz, f.z);
-  _mm512_store_pd(out.tix, _mm512_mul_pd(ai, nxf.x));
-  _mm512_store_pd(out.tiy, _mm512_mul_pd(ai, nxf.y));
-  _mm512_store_pd(out.tiz, _mm512_mul_pd(ai, nxf.z));
-  _mm512_store_pd(out.tjx, _mm512_mul_pd(aj, nxf.x));
-  _mm512_store_pd(out.tjy, _mm512_mul_pd(aj, nxf.y));
-  _mm512_store_pd(out.tjz, _mm512_mul_pd(aj, nxf.z));
 }
 
 #endif  // SANDBRIDGE_LINEAR_PAIR_BATCH

@@ -89,6 +89,17 @@ Differences largest_differences(const std::vector<double>& a, const std::vector<
   return d;
 }
 
+/// Positions within 1e-12 of a radius, velocities within 1e-9 of the initial speed and spins
+/// within 1e-9 of the initial speed over a radius: round-off, not another trajectory.
+void expect_round_off(const std::vector<double>& a, const std::vector<double>& b) {
+  const Differences d = largest_differences(a, b);
+  EXPECT_LT(d.position, 1e-12 * kR);
+  EXPECT_LT(d.velocity, 1e-9 * 0.01);
+  EXPECT_LT(d.spin, 1e-9 * 0.01 / kR);
+  std::printf("largest differences: position %.3g m, velocity %.3g m/s, spin %.3g 1/s\n",
+              d.position, d.velocity, d.spin);
+}
+
 TEST(Threads, SameThreadCountIsBitIdentical) {
   EXPECT_EQ(run(2, 300), run(2, 300));
 }
@@ -107,12 +118,7 @@ TEST(Threads, EightLaneContactLoopAgreesWithTheScalarOneWithinRoundOff) {
   // has no eight-lane loop both runs take the scalar one.
   const std::vector<double> a = run(1, 300), b = run(1, 300, {false, false});
   ASSERT_EQ(a.size(), b.size());
-  const Differences d = largest_differences(a, b);
-  EXPECT_LT(d.position, 1e-12 * kR);
-  EXPECT_LT(d.velocity, 1e-9 * 0.01);
-  EXPECT_LT(d.spin, 1e-9 * 0.01 / kR);
-  std::printf("largest differences: position %.3g m, velocity %.3g m/s, spin %.3g 1/s\n",
-              d.position, d.velocity, d.spin);
+  expect_round_off(a, b);
 }
 
 TEST(Threads, EightLaneBondedLoopAgreesWithTheScalarOneWithinRoundOff) {
@@ -128,12 +134,7 @@ TEST(Threads, EightLaneBondedLoopAgreesWithTheScalarOneWithinRoundOff) {
   EXPECT_GT(bonded, 500.0);   // about 30 % of the lattice's contacts
   EXPECT_LT(intact, bonded);  // some broke
   EXPECT_GT(intact, 0.3 * bonded);
-  const Differences d = largest_differences(a, b);
-  EXPECT_LT(d.position, 1e-12 * kR);
-  EXPECT_LT(d.velocity, 1e-9 * 0.01);
-  EXPECT_LT(d.spin, 1e-9 * 0.01 / kR);
-  std::printf("largest differences: position %.3g m, velocity %.3g m/s, spin %.3g 1/s\n",
-              d.position, d.velocity, d.spin);
+  expect_round_off(a, b);
 }
 
 TEST(NeighborList, MatchesBruteForceInPeriodicBox) {
