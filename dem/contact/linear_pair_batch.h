@@ -5,10 +5,11 @@
 // history rotated into the contact plane with its length kept), evaluated for every lane and
 // selected by masks: the lanes cannot skip the history rotation's correction or the Coulomb
 // scaling as the scalar loop does, but eight contacts share each instruction, and the loads of
-// the partners' state are gathers. Only the plain case is covered: linear law, no bonds, no
-// rolling resistance, no contact extension, no energy terms (the benchmark's and the unbonded
-// sand's loop); the caller falls back to the scalar loop otherwise. The results agree with the
-// scalar loop to round-off (the order of the floating-point operations differs).
+// the partners' state are gathers. Covered: the linear law with or without parallel bonds (the
+// caller updates a lane's bond with parallel_bond_update from the geometry the lanes give), no
+// rolling resistance, no contact extension, no energy terms; the caller falls back to the
+// scalar loop otherwise. The results agree with the scalar loop to round-off (the order of the
+// floating-point operations differs).
 
 #include <algorithm>
 #include <cstddef>
