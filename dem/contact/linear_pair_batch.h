@@ -5,8 +5,8 @@
 // history rotated into the contact plane with its length kept), evaluated for every lane and
 // selected by masks: the lanes cannot skip the history rotation's correction or the Coulomb
 // scaling as the scalar loop does, but eight contacts share each instruction, and the loads of
-// the partners' state are gathers. Covered: the linear law with or without parallel bonds (the
-// caller updates a lane's bond with parallel_bond_update from the geometry the lanes give), no
+// the partners' state are gathers. Covered: the linear law with or without parallel bonds (their
+// update, parallel_bond_batch.h, takes the geometry the lanes give), no
 // rolling resistance, no contact extension, no energy terms; the caller falls back to the
 // scalar loop otherwise. The results agree with the scalar loop to round-off (the order of the
 // floating-point operations differs).
@@ -88,6 +88,41 @@ inline __m512d gather(__m256i index, const double* base) {
 
 inline V3 gather3(__m256i index, const double* x, const double* y, const double* z) {
   return {gather(index, x), gather(index, y), gather(index, z)};
+}
+
+/// rotate_into_plane (parallel_bond.h) in the lanes of `lanes`: u without its component along
+/// the unit normal n, scaled back to its length; other lanes are returned unchanged.
+inline V3 rotate_into_plane_lanes(V3 u, const V3& n, __mmask8 lanes) {
+  const __m512d one = _mm512_set1_pd(1.0);
+  const __m512d half = _mm512_set1_pd(0.5);
+  const __m512d q = dot(u, n);
+  const __mmask8 turned = _mm512_mask_cmp_pd_mask(lanes, q, _mm512_setzero_pd(), _CMP_NEQ_OQ);
+  if (turned == 0)
+    return u;
+  const __m512d before = dot(u, u);
+  u = {_mm512_mask_mov_pd(u.x, turned, _mm512_fnmadd_pd(q, n.x, u.x)),
+       _mm512_mask_mov_pd(u.y, turned, _mm512_fnmadd_pd(q, n.y, u.y)),
+       _mm512_mask_mov_pd(u.z, turned, _mm512_fnmadd_pd(q, n.z, u.z))};
+  const __m256 eps_f = _mm256_div_ps(_mm512_cvtpd_ps(_mm512_mul_pd(q, q)),
+                                     _mm512_cvtpd_ps(_mm512_mask_mov_pd(one, turned, before)));
+  const __m512d eps = _mm512_cvtps_pd(eps_f);
+  // 1 + eps/2 + 3 eps^2/8 for eps < 1e-4, else sqrt(before / after).
+  __m512d factor = _mm512_fmadd_pd(eps, _mm512_fmadd_pd(_mm512_set1_pd(0.375), eps, half), one);
+  // As the scalar kernel, a ratio that is not below 1e-4 (also NaN: q^2 and |u|^2 both
+  // underflow in single precision) takes the exact rescaling.
+  const __mmask8 small = _mm512_mask_cmp_ps_mask(turned, _mm512_castps256_ps512(eps_f),
+                                                 _mm512_set1_ps(1.0e-4f), _CMP_LT_OQ);
+  const __mmask8 large = turned & static_cast<__mmask8>(~small);
+  if (large != 0) {
+    const __m512d after = dot(u, u);
+    const __mmask8 positive =
+        _mm512_mask_cmp_pd_mask(large, after, _mm512_setzero_pd(), _CMP_GT_OQ);
+    factor = _mm512_mask_mov_pd(factor, large, one);
+    factor = _mm512_mask_sqrt_pd(factor, positive,
+                                 _mm512_div_pd(before, _mm512_mask_mov_pd(one, positive, after)));
+  }
+  factor = _mm512_mask_mov_pd(one, turned, factor);
+  return scale(factor, u);
 }
 
 /// The state of the entries' own particles i. Entries are sorted by i, so the eight i of a
@@ -304,34 +339,7 @@ template <bool kBonded = false>
   const __m512d fn = _mm512_fmadd_pd(cn, vn, _mm512_mul_pd(kn, overlap));
 
   // The history rotated into the contact plane with its length kept (rotate_shear_history).
-  V3 u = load_vec3s(shear0, lanes);
-  const __m512d q = dot(u, n);
-  const __mmask8 turned = _mm512_mask_cmp_pd_mask(touching, q, _mm512_setzero_pd(), _CMP_NEQ_OQ);
-  if (turned != 0) {
-    const __m512d before = dot(u, u);
-    u = {_mm512_fnmadd_pd(q, n.x, u.x), _mm512_fnmadd_pd(q, n.y, u.y),
-         _mm512_fnmadd_pd(q, n.z, u.z)};
-    const __m256 eps_f = _mm256_div_ps(_mm512_cvtpd_ps(_mm512_mul_pd(q, q)),
-                                       _mm512_cvtpd_ps(_mm512_mask_mov_pd(one, turned, before)));
-    const __m512d eps = _mm512_cvtps_pd(eps_f);
-    // 1 + eps/2 + 3 eps^2/8 for eps < 1e-4, else sqrt(before / after).
-    __m512d factor = _mm512_fmadd_pd(eps, _mm512_fmadd_pd(_mm512_set1_pd(0.375), eps, half), one);
-    // As the scalar kernel, a ratio that is not below 1e-4 (also NaN: q^2 and |shear|^2 both
-    // underflow in single precision) takes the exact rescaling.
-    const __mmask8 small = _mm512_mask_cmp_ps_mask(turned, _mm512_castps256_ps512(eps_f),
-                                                   _mm512_set1_ps(1.0e-4f), _CMP_LT_OQ);
-    const __mmask8 large = turned & static_cast<__mmask8>(~small);
-    if (large != 0) {
-      const __m512d after = dot(u, u);
-      const __mmask8 positive =
-          _mm512_mask_cmp_pd_mask(large, after, _mm512_setzero_pd(), _CMP_GT_OQ);
-      factor = _mm512_mask_mov_pd(factor, large, one);
-      factor = _mm512_mask_sqrt_pd(factor, positive,
-                                   _mm512_div_pd(before, _mm512_mask_mov_pd(one, positive, after)));
-    }
-    factor = _mm512_mask_mov_pd(one, turned, factor);
-    u = scale(factor, u);
-  }
+  V3 u = rotate_into_plane_lanes(load_vec3s(shear0, lanes), n, touching);
   const __m512d dt = _mm512_set1_pd(s.dt);
   u = {_mm512_fmadd_pd(dt, vt.x, u.x), _mm512_fmadd_pd(dt, vt.y, u.y),
        _mm512_fmadd_pd(dt, vt.z, u.z)};

@@ -10,6 +10,7 @@
 
 #include "dem/contact/kernels.h"
 #include "dem/contact/linear_pair_batch.h"
+#include "dem/contact/parallel_bond_batch.h"
 #include "dem/contact/rolling_resistance.h"
 
 namespace sandbridge::dem {
@@ -706,9 +707,10 @@ bool Simulation::batched_pair_force_loop() {
         const __m256i owners = entry_owners(blk.start.data(), count, k, lanes, cursor);
         _mm256_store_si256(reinterpret_cast<__m256i*>(owner), owners);
         __mmask8 bonded = 0;
+        const std::uint32_t* bond_of_lane = kBonded ? bond_of + k : nullptr;
         if constexpr (kBonded)
           for (int l = 0; l < lanes; ++l) {
-            const std::uint32_t bond = bond_of[k + static_cast<std::uint32_t>(l)];
+            const std::uint32_t bond = bond_of_lane[l];
             if (bond != kNoBond && !bond_broken[bond])
               bonded = static_cast<__mmask8>(bonded | (1u << l));
           }
@@ -717,6 +719,17 @@ bool Simulation::batched_pair_force_loop() {
         linear_pair_batch<kBonded>(state, static_cast<std::uint32_t>(blk.begin), owners, owner[0],
                                    cursor, &blk.partner[k], &blk.shift[k], &blk.shear[k], lanes,
                                    loads, bonded);
+        if constexpr (kBonded) {
+          // The parallel bonds of the batch, as the scalar loop's parallel_bond_update.
+          const BondLaneFailures broke =
+              parallel_bond_batch(bond_properties, bond_state, bond_of_lane, bonded, dt, loads);
+          for (unsigned m = broke.tension | broke.shear; m != 0; m &= m - 1) {
+            const int l = __builtin_ctz(m);
+            bond_broken[bond_of_lane[l]] = 1;
+            failures.emplace_back(bond_of_lane[l], (broke.tension >> l) & 1u ? BondFailure::tension
+                                                                             : BondFailure::shear);
+          }
+        }
         for (unsigned m = loads.active; m != 0; m &= m - 1) {
           const int l = __builtin_ctz(m);
           const std::size_t i = blk.begin + owner[l];
@@ -725,33 +738,10 @@ bool Simulation::batched_pair_force_loop() {
             current = i;
             fi = ti = Vec3{0, 0, 0};
           }
-          Vec3 f{loads.fx[l], loads.fy[l], loads.fz[l]};
-          Vec3 t_i{loads.tix[l], loads.tiy[l], loads.tiz[l]};
-          Vec3 t_j{loads.tjx[l], loads.tjy[l], loads.tjz[l]};
-          if constexpr (kBonded) {
-            if (bonded & (1u << l)) {
-              // The parallel bond of the pair, as the scalar loop (pair_force_loop).
-              const std::uint32_t bond = bond_of[k + static_cast<std::uint32_t>(l)];
-              const Vec3 nrm{loads.nx[l], loads.ny[l], loads.nz[l]};
-              BondState& st = bond_state[bond];
-              const BondFailure mode = parallel_bond_update(
-                  bond_properties[bond], nrm, Vec3{loads.vx[l], loads.vy[l], loads.vz[l]},
-                  Vec3{loads.wx[l], loads.wy[l], loads.wz[l]}, dt, st);
-              if (mode != BondFailure::none) {
-                bond_broken[bond] = 1;
-                failures.emplace_back(bond, mode);
-              } else {
-                const Vec3 f_bond = parallel_bond_force(st, nrm);
-                const Vec3 m_bond = parallel_bond_moment(st, nrm);
-                const Vec3 nxf = cross(nrm, f_bond);
-                f += f_bond;
-                t_i += loads.ai[l] * nxf + m_bond;
-                t_j += loads.aj[l] * nxf - m_bond;
-              }
-            }
-          }
+          const Vec3 f{loads.fx[l], loads.fy[l], loads.fz[l]};
+          const Vec3 t_j{loads.tjx[l], loads.tjy[l], loads.tjz[l]};
           fi += f;
-          ti += t_i;
+          ti += Vec3{loads.tix[l], loads.tiy[l], loads.tiz[l]};
           sink.add(blk.partner[k + static_cast<std::uint32_t>(l)], -f, t_j);
         }
         contacts += static_cast<std::size_t>(__builtin_popcount(loads.touching));

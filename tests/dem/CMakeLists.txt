@@ -4,6 +4,10 @@ foreach(name kernels impact bond threads measure walls_coupling production rolli
   target_link_libraries(test_dem_${name} PRIVATE sandbridge_dem GTest::gtest_main sandbridge_warnings)
   gtest_discover_tests(test_dem_${name} PROPERTIES LABELS dem)
 endforeach()
+# The eight-lane bond update is tested directly, so this test is built for the CPU as dem/ is.
+if(SANDBRIDGE_DEM_NATIVE)
+  target_compile_options(test_dem_bond PRIVATE -march=native)
+endif()
 
 # Sample preparation (packing, consolidation, bonding, drilling) and measurement regions.
 foreach(name sample_preparation measure_sector)

@@ -4,9 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <random>
 #include <string>
 
 #include "dem/contact/parallel_bond.h"
+#include "dem/contact/parallel_bond_batch.h"
 #include "dem/core/simulation.h"
 #include "test_helpers.h"
 
@@ -28,8 +31,8 @@ BondParameters bond_parameters(double sigma_c, double tau_c, double lambda) {
 }
 
 // The contact loop of the bonded-pair tests: the scalar loop, or the eight-lane one with the
-// bonds updated per lane (Contact/pair loop; where the build has no eight-lane loop, both runs
-// take the scalar one).
+// bonds updated in the same lanes (Contact/pair loop; where the build has no eight-lane loop, both
+// runs take the scalar one).
 bool use_vector_loop = false;
 
 class BondedPair : public ::testing::TestWithParam<bool> {
@@ -267,6 +270,97 @@ TEST(ParallelBond, DegreeOfBondingAndRandomRadius) {
     again.add_particle({2.0 * kR * i, 0, 0}, kR, 2650);
   again.setup();
   EXPECT_EQ(again.bond_contacts(b, 42), n);  // seeded: reproducible
+}
+
+// The eight-lane bond update against the scalar one, lane by lane: random states, properties and
+// motions, with lanes chosen to break in tension and in shear and one lane left out.
+TEST(ParallelBondBatch, EightLanesFollowTheScalarUpdateAndItsBreaks) {
+#if defined(SANDBRIDGE_LINEAR_PAIR_BATCH)
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const auto random_vec = [&](double scale) {
+    return Vec3{scale * u(rng), scale * u(rng), scale * u(rng)};
+  };
+  const int n_bonds = 11;
+  std::vector<BondProperties> props(n_bonds);
+  std::vector<BondState> states(n_bonds);
+  for (int b = 0; b < n_bonds; ++b) {
+    props[b] = {kKn * (1.0 + 0.5 * u(rng)), kKs * (1.0 + 0.5 * u(rng)), kR * (0.6 + 0.3 * u(rng)),
+                1.0e7 * (1.0 + 0.5 * u(rng)), 1.2e7 * (1.0 + 0.5 * u(rng))};
+    states[b] = {3.0 * u(rng), random_vec(2.0), 1e-4 * u(rng), random_vec(1e-4)};
+  }
+  // Lanes 0-7 take bonds 3, 9, 0, 5, 10, 1, 7, 2; lane 4 is not bonded.
+  const std::uint32_t bond_of_lane[8] = {3, 9, 0, 5, 10, 1, 7, 2};
+  const __mmask8 bonded = 0xef;
+  LinearPairLoads loads;
+  std::vector<Vec3> n(8), v_rel(8), w_rel(8);
+  for (int l = 0; l < 8; ++l) {
+    const Vec3 d = random_vec(1.0);
+    n[l] = (1.0 / std::sqrt(norm2(d))) * d;
+    v_rel[l] = random_vec(0.05);
+    w_rel[l] = random_vec(50.0);
+  }
+  v_rel[1] = -2000.0 * n[1];                    // pulled apart: tension
+  v_rel[3] = Vec3{n[3].y, -n[3].x, 0.0} * 3e5;  // slid across: shear (tension is not reached)
+  for (int l = 0; l < 8; ++l) {
+    loads.nx[l] = n[l].x, loads.ny[l] = n[l].y, loads.nz[l] = n[l].z;
+    loads.vx[l] = v_rel[l].x, loads.vy[l] = v_rel[l].y, loads.vz[l] = v_rel[l].z;
+    loads.wx[l] = w_rel[l].x, loads.wy[l] = w_rel[l].y, loads.wz[l] = w_rel[l].z;
+    loads.ai[l] = 0.9 * kR, loads.aj[l] = 0.8 * kR;
+    // Contact loads already in the lanes, which the bond adds to.
+    loads.fx[l] = loads.fy[l] = loads.fz[l] = 0.5 * l;
+    loads.tix[l] = loads.tiy[l] = loads.tiz[l] = 1e-4 * l;
+    loads.tjx[l] = loads.tjy[l] = loads.tjz[l] = -1e-4 * l;
+  }
+  const LinearPairLoads before = loads;
+  std::vector<BondState> expected = states;
+  const BondLaneFailures failed =
+      parallel_bond_batch(props.data(), states.data(), bond_of_lane, bonded, kDt, loads);
+
+  const auto near = [](double a, double b, double scale) {
+    return std::abs(a - b) <= 1e-12 * scale;
+  };
+  int breaks = 0;
+  for (int l = 0; l < 8; ++l) {
+    const std::uint32_t b = bond_of_lane[l];
+    SCOPED_TRACE("lane " + std::to_string(l));
+    if (!(bonded & (1u << l))) {
+      EXPECT_EQ(states[b].fn, expected[b].fn);  // untouched
+      EXPECT_EQ(loads.fx[l], before.fx[l]);
+      EXPECT_EQ(loads.tjz[l], before.tjz[l]);
+      continue;
+    }
+    const BondFailure mode =
+        parallel_bond_update(props[b], n[l], v_rel[l], w_rel[l], kDt, expected[b]);
+    const bool tension = (failed.tension >> l) & 1u, shear = (failed.shear >> l) & 1u;
+    EXPECT_EQ(tension, mode == BondFailure::tension);
+    EXPECT_EQ(shear, mode == BondFailure::shear);
+    breaks += tension || shear;
+    const BondState& e = expected[b];
+    const double f_scale = std::abs(e.fn) + norm(e.fs), m_scale = std::abs(e.mn) + norm(e.ms);
+    EXPECT_TRUE(near(states[b].fn, e.fn, f_scale)) << states[b].fn << " vs " << e.fn;
+    EXPECT_TRUE(near(norm(states[b].fs - e.fs), 0.0, f_scale));
+    EXPECT_TRUE(near(states[b].mn, e.mn, m_scale));
+    EXPECT_TRUE(near(norm(states[b].ms - e.ms), 0.0, m_scale));
+    const BondLoad load =
+        mode == BondFailure::none ? parallel_bond_load(e, n[l], 0.9 * kR, 0.8 * kR) : BondLoad{};
+    const Vec3 f{loads.fx[l] - before.fx[l], loads.fy[l] - before.fy[l],
+                 loads.fz[l] - before.fz[l]};
+    const Vec3 ti{loads.tix[l] - before.tix[l], loads.tiy[l] - before.tiy[l],
+                  loads.tiz[l] - before.tiz[l]};
+    const Vec3 tj{loads.tjx[l] - before.tjx[l], loads.tjy[l] - before.tjy[l],
+                  loads.tjz[l] - before.tjz[l]};
+    EXPECT_TRUE(near(norm(f - load.force_i), 0.0, f_scale));
+    EXPECT_TRUE(near(norm(ti - load.torque_i), 0.0, m_scale + kR * f_scale));
+    EXPECT_TRUE(near(norm(tj - load.torque_j), 0.0, m_scale + kR * f_scale));
+  }
+  EXPECT_EQ((failed.tension | failed.shear) & ~bonded, 0);
+  EXPECT_TRUE((failed.tension >> 1) & 1u);  // the lane pulled apart
+  EXPECT_TRUE((failed.shear >> 3) & 1u);    // the lane slid across
+  EXPECT_LT(breaks, 7);                     // most hold
+#else
+  GTEST_SKIP() << "built without AVX-512: no eight-lane loop";
+#endif
 }
 
 }  // namespace

@@ -122,7 +122,7 @@ TEST(Threads, EightLaneContactLoopAgreesWithTheScalarOneWithinRoundOff) {
 }
 
 TEST(Threads, EightLaneBondedLoopAgreesWithTheScalarOneWithinRoundOff) {
-  // Parallel bonds on 30 % of the contacts, updated per lane after the eight-lane contact law;
+  // Parallel bonds on 30 % of the contacts, updated in the lanes of the eight-lane contact law;
   // bonded pairs that do not touch, and bonds that break during the run, included. The same
   // bonds break in both loops.
   const std::vector<double> a = run(1, 300, {true, true}), b = run(1, 300, {false, true});
