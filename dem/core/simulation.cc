@@ -411,6 +411,8 @@ void Simulation::compute_forces() {
     compute_bond_forces<false>();
     compute_wall_forces<false>();
   }
+  for (std::size_t t = 1; t < sums_.size(); ++t)
+    buffers_dirty_from_ = std::min(buffers_dirty_from_, sums_[t].lowest_written);
   record_bond_breaks();
 }
 
@@ -518,9 +520,12 @@ void Simulation::pair_force_loop() {
     const ForceSink sink = thread_sink(t, p, buffers_);
     ThreadSums local;
     auto& failures = bond_failures_[static_cast<std::size_t>(t)];
+    std::size_t lowest = static_cast<std::size_t>(-1);
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < n_blocks; ++b) {
       NeighborBlock& blk = blocks[b];
+      lowest =
+          std::min<std::size_t>(lowest, blk.begin);   // partners j > i: nothing below is written
       const std::uint32_t* start = blk.start.data();  // by particle index - blk.begin
       const std::uint32_t* partner = blk.partner.data();
       const std::uint8_t* shift = blk.shift.data();
@@ -648,6 +653,7 @@ void Simulation::pair_force_loop() {
       }
     }
     ThreadSums& s = sums_[static_cast<std::size_t>(t)];
+    s.lowest_written = std::min(s.lowest_written, lowest);
     s.contacts += local.contacts;
     s.strain += local.strain;
     s.damping += local.damping;
@@ -691,9 +697,12 @@ bool Simulation::batched_pair_force_loop() {
     auto& failures = bond_failures_[static_cast<std::size_t>(t)];
     std::size_t contacts = 0;
     LinearPairLoads loads;
+    std::size_t lowest = static_cast<std::size_t>(-1);
 #pragma omp for schedule(static)
     for (std::size_t b = 0; b < n_blocks; ++b) {
       NeighborBlock& blk = blocks[b];
+      lowest =
+          std::min<std::size_t>(lowest, blk.begin);  // partners j > i: nothing below is written
       const std::uint32_t* bond_of = kBonded ? bond_of_entry_[b].data() : nullptr;
       const std::uint32_t count = static_cast<std::uint32_t>(blk.end - blk.begin);
       const std::uint32_t first = blk.start[0], end = blk.start[count];
@@ -749,7 +758,9 @@ bool Simulation::batched_pair_force_loop() {
       if (end > first)
         sink.add(current, fi, ti);
     }
-    sums_[static_cast<std::size_t>(t)].contacts += contacts;
+    ThreadSums& s = sums_[static_cast<std::size_t>(t)];
+    s.lowest_written = std::min(s.lowest_written, lowest);
+    s.contacts += contacts;
   }
   return true;
 #else
@@ -798,7 +809,9 @@ void Simulation::compute_bond_forces() {
       if constexpr (kEnergy)
         strain += parallel_bond_strain_energy(pr, s);
     }
-    sums_[static_cast<std::size_t>(t)].strain += strain;
+    ThreadSums& s = sums_[static_cast<std::size_t>(t)];
+    s.strain += strain;
+    s.lowest_written = 0;  // a bond's ends lie anywhere
   }
 }
 
@@ -999,7 +1012,7 @@ void Simulation::integrate_impl() {
     // branches that the compiler turns into vector lanes.
     if (nb > 0) {
 #pragma omp parallel for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t i = std::min(buffers_dirty_from_, n); i < n; ++i) {
         for (std::size_t b = 0; b < nb; ++b) {
           double* buf = buffers_[b].data();
           fx[i] += buf[i];
@@ -1068,6 +1081,7 @@ void Simulation::integrate_impl() {
     };
     using yes = std::true_type;
     using no = std::false_type;
+    buffers_dirty_from_ = n;
     if (track)
       disp2 = ext ? update(yes{}, yes{}) : update(yes{}, no{});
     else
@@ -1079,6 +1093,8 @@ void Simulation::integrate_impl() {
     max_displacement2_ = track ? disp2 : -1.0;
     return;
   }
+  const std::size_t dirty_from = buffers_dirty_from_;
+  buffers_dirty_from_ = n;
 #pragma omp parallel
   {
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
@@ -1087,7 +1103,7 @@ void Simulation::integrate_impl() {
     for (std::size_t i = 0; i < n; ++i) {
       double f[3] = {p.fx[i], p.fy[i], p.fz[i]};
       double m[3] = {p.tx[i], p.ty[i], p.tz[i]};
-      for (std::size_t b = 0; b < nb; ++b) {
+      for (std::size_t b = 0; b < nb && i >= dirty_from; ++b) {
         double* buf = buffers_[b].data();
         for (std::size_t c = 0; c < 3; ++c) {
           f[c] += buf[c * n + i];

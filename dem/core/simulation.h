@@ -252,10 +252,15 @@ class Simulation : public Checkpointable {
   double zeta_ = 0.0;  // damping ratio from the restitution
   // Extra force/torque buffers for threads 1..T-1, six arrays of N each.
   std::vector<ParticleArray<double>> buffers_;
+  // The buffers hold zeros below this particle index: the sum in integrate() starts there. A
+  // pair loop's thread writes only at its blocks' particles and their partners j > i, so with
+  // two threads only the upper half is summed.
+  std::size_t buffers_dirty_from_ = 0;
   // Per-thread partial sums (energy terms, counters), summed in thread order.
   struct alignas(64) ThreadSums {
     double strain = 0.0, damping = 0.0, friction = 0.0, local = 0.0, external = 0.0, kinetic = 0.0;
     std::size_t contacts = 0;
+    std::size_t lowest_written = static_cast<std::size_t>(-1);  ///< by the thread's ForceSink
   };
   std::vector<ThreadSums> sums_;
   // Bonds are updated inside the pair loop, which has the pair's geometry at hand: per neighbour
