@@ -41,6 +41,44 @@ ForceSink thread_sink(int t, ParticleSystem& p, std::vector<ParticleArray<double
   return {b, b + n, b + 2 * n, b + 3 * n, b + 4 * n, b + 5 * n};
 }
 
+/// Work of the pair loops for thread t of T: a contiguous run of the list's blocks (the
+/// partition of schedule(static)), and the particles whose force and torque the thread zeroes
+/// before it starts. Thread 0 adds to the particles' own arrays (thread_sink) at its blocks'
+/// particles and their partners only, and zeroes exactly those; the other threads add to their
+/// buffers and zero the rest of the particles' arrays meanwhile, so no thread waits for another.
+struct PairLoopShare {
+  std::size_t first_block = 0, end_block = 0;
+  std::size_t zero_begin = 0, zero_end = 0;
+};
+
+PairLoopShare pair_loop_share(const std::vector<NeighborBlock>& blocks, std::size_t n, int t,
+                              int n_threads) {
+  const std::size_t nb = blocks.size(), nt = static_cast<std::size_t>(n_threads);
+  const auto first_block = [nb, nt](std::size_t k) {
+    const std::size_t q = nb / nt, r = nb % nt;
+    return k < r ? k * (q + 1) : k * q + r;
+  };
+  const std::size_t tt = static_cast<std::size_t>(t);
+  PairLoopShare s{first_block(tt), first_block(tt + 1), 0, 0};
+  std::size_t reach = 0;  // one past the last particle thread 0 writes at
+  for (std::size_t b = 0; b < first_block(1); ++b)
+    reach = std::max<std::size_t>({reach, blocks[b].end, blocks[b].partner_end});
+  reach = nt == 1 ? n : std::min(reach, n);
+  if (tt == 0) {
+    s.zero_end = reach;
+  } else {
+    const std::size_t rest = n - reach;
+    s.zero_begin = reach + rest * (tt - 1) / (nt - 1);
+    s.zero_end = reach + rest * tt / (nt - 1);
+  }
+  return s;
+}
+
+void zero_forces(ParticleSystem& p, std::size_t begin, std::size_t end) {
+  for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz})
+    std::fill(a->begin() + static_cast<long>(begin), a->begin() + static_cast<long>(end), 0.0);
+}
+
 /// Work a wall does on the particles at this step (J): its contact forces of the step (-force
 /// is the wall's force on the particles; a cylinder's radial motion works against its normal
 /// force) times the mean of the displacement it made in the last step and the one it makes in
@@ -379,16 +417,11 @@ void Simulation::find_contacts() {
 
 void Simulation::compute_forces() {
   ParticleSystem& p = particles_;
-  const std::size_t n = p.size();
   for (ForceCoupling* c : couplings_) {
     p.enable_external_force();
     c->apply(p, time_, dt_);
   }
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    p.fx[i] = p.fy[i] = p.fz[i] = 0.0;
-    p.tx[i] = p.ty[i] = p.tz[i] = 0.0;
-  }
+  // The force and torque arrays are zeroed in the pair loops (pair_loop_share).
   for (auto& s : sums_)
     s = ThreadSums{};
   if (bonds_.broken.empty()) {
@@ -477,7 +510,6 @@ template <ContactLaw L, bool kEnergy, bool kRolling, bool kBonded>
 void Simulation::pair_force_loop() {
   ParticleSystem& p = particles_;
   std::vector<NeighborBlock>& blocks = neighbors_.blocks();
-  const std::size_t n_blocks = blocks.size();
   const double dt = dt_;
   const double zeta = zeta_;
   const double mu = contact_.friction;
@@ -521,8 +553,9 @@ void Simulation::pair_force_loop() {
     ThreadSums local;
     auto& failures = bond_failures_[static_cast<std::size_t>(t)];
     std::size_t lowest = static_cast<std::size_t>(-1);
-#pragma omp for schedule(static)
-    for (std::size_t b = 0; b < n_blocks; ++b) {
+    const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
+    zero_forces(p, share.zero_begin, share.zero_end);
+    for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
       lowest =
           std::min<std::size_t>(lowest, blk.begin);   // partners j > i: nothing below is written
@@ -666,7 +699,6 @@ bool Simulation::batched_pair_force_loop() {
 #if defined(SANDBRIDGE_LINEAR_PAIR_BATCH)
   ParticleSystem& p = particles_;
   std::vector<NeighborBlock>& blocks = neighbors_.blocks();
-  const std::size_t n_blocks = blocks.size();
   LinearPairState state{p.x.data(),
                         p.y.data(),
                         p.z.data(),
@@ -698,8 +730,9 @@ bool Simulation::batched_pair_force_loop() {
     std::size_t contacts = 0;
     LinearPairLoads loads;
     std::size_t lowest = static_cast<std::size_t>(-1);
-#pragma omp for schedule(static)
-    for (std::size_t b = 0; b < n_blocks; ++b) {
+    const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
+    zero_forces(p, share.zero_begin, share.zero_end);
+    for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
       lowest =
           std::min<std::size_t>(lowest, blk.begin);  // partners j > i: nothing below is written
@@ -1008,24 +1041,6 @@ void Simulation::integrate_impl() {
     const NeighborList& nl = neighbors_;
     const bool track = nl.built_for(n);
     double disp2 = 0.0;
-    // The other threads' contact sums first, so that the update below is one loop without
-    // branches that the compiler turns into vector lanes.
-    if (nb > 0) {
-#pragma omp parallel for schedule(static)
-      for (std::size_t i = std::min(buffers_dirty_from_, n); i < n; ++i) {
-        for (std::size_t b = 0; b < nb; ++b) {
-          double* buf = buffers_[b].data();
-          fx[i] += buf[i];
-          fy[i] += buf[n + i];
-          fz[i] += buf[2 * n + i];
-          tx[i] += buf[3 * n + i];
-          ty[i] += buf[4 * n + i];
-          tz[i] += buf[5 * n + i];
-          buf[i] = buf[n + i] = buf[2 * n + i] = 0.0;
-          buf[3 * n + i] = buf[4 * n + i] = buf[5 * n + i] = 0.0;
-        }
-      }
-    }
     const double* __restrict efx = ext ? p.efx.data() : nullptr;
     const double* __restrict efy = ext ? p.efy.data() : nullptr;
     const double* __restrict efz = ext ? p.efz.data() : nullptr;
@@ -1034,54 +1049,77 @@ void Simulation::integrate_impl() {
     // removed ones stay; the force arrays keep the resultant (Eq. 3.6) of the free particles and
     // the contact force of the others. Written without branches, in one variant per case, so
     // that the compiler puts it in vector lanes.
+    const std::size_t dirty_from = nb > 0 ? std::min(buffers_dirty_from_, n) : n;
+    buffers_dirty_from_ = n;
     const auto update = [&](auto track_case, auto external_case) {
       constexpr bool kTrack = decltype(track_case)::value;
       constexpr bool kExternal = decltype(external_case)::value;
       double largest = 0.0;
-#pragma omp parallel for simd schedule(static) reduction(max : largest)
-      for (std::size_t i = 0; i < n; ++i) {
-        const std::uint8_t fl = flags[i];
-        const bool removed = (fl & flag_removed) != 0;
-        const bool free = (fl & (flag_removed | flag_fixed)) == 0;
-        double f0 = fx[i] + mass[i] * g.x;  // Eq. 3.6: contact + external (fluid) + gravity
-        double f1 = fy[i] + mass[i] * g.y;
-        double f2 = fz[i] + mass[i] * g.z;
-        if constexpr (kExternal) {
-          f0 += efx[i];
-          f1 += efy[i];
-          f2 += efz[i];
+#pragma omp parallel reduction(max : largest)
+      {
+        // Each thread adds the other threads' contact sums into its own share of the particles
+        // first, so that the update below is one loop without branches in vector lanes.
+        // Shares of whole cache lines: ceil(n / T) rounded up to a multiple of 8.
+        const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+        const std::size_t share = ((n + nt - 1) / nt + 7) / 8 * 8;
+        const std::size_t lo = std::min(n, share * static_cast<std::size_t>(omp_get_thread_num()));
+        const std::size_t hi = std::min(n, lo + share);
+        for (std::size_t i = std::max(lo, dirty_from); i < hi; ++i)
+          for (std::size_t b = 0; b < nb; ++b) {
+            double* buf = buffers_[b].data();
+            fx[i] += buf[i];
+            fy[i] += buf[n + i];
+            fz[i] += buf[2 * n + i];
+            tx[i] += buf[3 * n + i];
+            ty[i] += buf[4 * n + i];
+            tz[i] += buf[5 * n + i];
+            buf[i] = buf[n + i] = buf[2 * n + i] = 0.0;
+            buf[3 * n + i] = buf[4 * n + i] = buf[5 * n + i] = 0.0;
+          }
+#pragma omp simd reduction(max : largest)
+        for (std::size_t i = lo; i < hi; ++i) {
+          const std::uint8_t fl = flags[i];
+          const bool removed = (fl & flag_removed) != 0;
+          const bool free = (fl & (flag_removed | flag_fixed)) == 0;
+          double f0 = fx[i] + mass[i] * g.x;  // Eq. 3.6: contact + external (fluid) + gravity
+          double f1 = fy[i] + mass[i] * g.y;
+          double f2 = fz[i] + mass[i] * g.z;
+          if constexpr (kExternal) {
+            f0 += efx[i];
+            f1 += efy[i];
+            f2 += efz[i];
+          }
+          const double ux = free ? damped(vx[i], f0, im[i]) : vx[i];
+          const double uy = free ? damped(vy[i], f1, im[i]) : vy[i];
+          const double uz = free ? damped(vz[i], f2, im[i]) : vz[i];
+          wx[i] = free ? damped(wx[i], tx[i], ii[i]) : wx[i];
+          wy[i] = free ? damped(wy[i], ty[i], ii[i]) : wy[i];
+          wz[i] = free ? damped(wz[i], tz[i], ii[i]) : wz[i];
+          vx[i] = ux;
+          vy[i] = uy;
+          vz[i] = uz;
+          const double qx = removed ? px[i] : px[i] + ux * dt;
+          const double qy = removed ? py[i] : py[i] + uy * dt;
+          const double qz = removed ? pz[i] : pz[i] + uz * dt;
+          px[i] = qx;
+          py[i] = qy;
+          pz[i] = qz;
+          if constexpr (kTrack) {
+            // NeighborList::displacement_squared, for the free particles.
+            const double dx = qx - built.origin.x - built.x0[i];
+            const double dy = qy - built.origin.y - built.y0[i];
+            const double dz = qz - built.origin.z - built.z0[i];
+            largest = std::max(largest, free ? dx * dx + dy * dy + dz * dz : 0.0);
+          }
+          fx[i] = free ? f0 : fx[i];
+          fy[i] = free ? f1 : fy[i];
+          fz[i] = free ? f2 : fz[i];
         }
-        const double ux = free ? damped(vx[i], f0, im[i]) : vx[i];
-        const double uy = free ? damped(vy[i], f1, im[i]) : vy[i];
-        const double uz = free ? damped(vz[i], f2, im[i]) : vz[i];
-        wx[i] = free ? damped(wx[i], tx[i], ii[i]) : wx[i];
-        wy[i] = free ? damped(wy[i], ty[i], ii[i]) : wy[i];
-        wz[i] = free ? damped(wz[i], tz[i], ii[i]) : wz[i];
-        vx[i] = ux;
-        vy[i] = uy;
-        vz[i] = uz;
-        const double qx = removed ? px[i] : px[i] + ux * dt;
-        const double qy = removed ? py[i] : py[i] + uy * dt;
-        const double qz = removed ? pz[i] : pz[i] + uz * dt;
-        px[i] = qx;
-        py[i] = qy;
-        pz[i] = qz;
-        if constexpr (kTrack) {
-          // NeighborList::displacement_squared, for the free particles.
-          const double dx = qx - built.origin.x - built.x0[i];
-          const double dy = qy - built.origin.y - built.y0[i];
-          const double dz = qz - built.origin.z - built.z0[i];
-          largest = std::max(largest, free ? dx * dx + dy * dy + dz * dz : 0.0);
-        }
-        fx[i] = free ? f0 : fx[i];
-        fy[i] = free ? f1 : fy[i];
-        fz[i] = free ? f2 : fz[i];
       }
       return largest;
     };
     using yes = std::true_type;
     using no = std::false_type;
-    buffers_dirty_from_ = n;
     if (track)
       disp2 = ext ? update(yes{}, yes{}) : update(yes{}, no{});
     else
