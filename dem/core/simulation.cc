@@ -49,6 +49,9 @@ ForceSink thread_sink(int t, ParticleSystem& p, std::vector<ParticleArray<double
 struct PairLoopShare {
   std::size_t first_block = 0, end_block = 0;
   std::size_t zero_begin = 0, zero_end = 0;
+  /// The lowest particle the thread's sink writes at: its first block's first particle
+  /// (partners j > i), none without blocks.
+  std::size_t lowest_written = static_cast<std::size_t>(-1);
 };
 
 PairLoopShare pair_loop_share(const std::vector<NeighborBlock>& blocks, std::size_t n, int t,
@@ -60,6 +63,8 @@ PairLoopShare pair_loop_share(const std::vector<NeighborBlock>& blocks, std::siz
   };
   const std::size_t tt = static_cast<std::size_t>(t);
   PairLoopShare s{first_block(tt), first_block(tt + 1), 0, 0};
+  if (s.first_block < s.end_block)
+    s.lowest_written = blocks[s.first_block].begin;
   std::size_t reach = 0;  // one past the last particle thread 0 writes at
   for (std::size_t b = 0; b < first_block(1); ++b)
     reach = std::max<std::size_t>({reach, blocks[b].end, blocks[b].partner_end});
@@ -552,13 +557,10 @@ void Simulation::pair_force_loop() {
     const ForceSink sink = thread_sink(t, p, buffers_);
     ThreadSums local;
     auto& failures = bond_failures_[static_cast<std::size_t>(t)];
-    std::size_t lowest = static_cast<std::size_t>(-1);
     const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
     zero_forces(p, share.zero_begin, share.zero_end);
     for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
-      lowest =
-          std::min<std::size_t>(lowest, blk.begin);   // partners j > i: nothing below is written
       const std::uint32_t* start = blk.start.data();  // by particle index - blk.begin
       const std::uint32_t* partner = blk.partner.data();
       const std::uint8_t* shift = blk.shift.data();
@@ -686,7 +688,7 @@ void Simulation::pair_force_loop() {
       }
     }
     ThreadSums& s = sums_[static_cast<std::size_t>(t)];
-    s.lowest_written = std::min(s.lowest_written, lowest);
+    s.lowest_written = std::min(s.lowest_written, share.lowest_written);
     s.contacts += local.contacts;
     s.strain += local.strain;
     s.damping += local.damping;
@@ -729,13 +731,10 @@ bool Simulation::batched_pair_force_loop() {
     auto& failures = bond_failures_[static_cast<std::size_t>(t)];
     std::size_t contacts = 0;
     LinearPairLoads loads;
-    std::size_t lowest = static_cast<std::size_t>(-1);
     const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
     zero_forces(p, share.zero_begin, share.zero_end);
     for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
-      lowest =
-          std::min<std::size_t>(lowest, blk.begin);  // partners j > i: nothing below is written
       const std::uint32_t* bond_of = kBonded ? bond_of_entry_[b].data() : nullptr;
       const std::uint32_t count = static_cast<std::uint32_t>(blk.end - blk.begin);
       const std::uint32_t first = blk.start[0], end = blk.start[count];
@@ -792,7 +791,7 @@ bool Simulation::batched_pair_force_loop() {
         sink.add(current, fi, ti);
     }
     ThreadSums& s = sums_[static_cast<std::size_t>(t)];
-    s.lowest_written = std::min(s.lowest_written, lowest);
+    s.lowest_written = std::min(s.lowest_written, share.lowest_written);
     s.contacts += contacts;
   }
   return true;
