@@ -101,6 +101,108 @@ inline double sign(double v) {
   return v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0);
 }
 
+/// The arrays the integrator's fast path reads and writes, each its own allocation.
+struct UpdateArrays {
+  double *x, *y, *z, *vx, *vy, *vz, *wx, *wy, *wz, *fx, *fy, *fz, *tx, *ty, *tz;
+  const double *mass, *inv_mass, *inv_inertia, *efx, *efy, *efz;
+  const std::uint8_t* flags;
+};
+
+/// Eq. 3.4-3.6 with local damping for particles lo..hi-1, without the energy terms: free
+/// particles are integrated, fixed ones keep their velocity and spin and move with it, removed
+/// ones stay; the force arrays keep the resultant of the free particles and the contact force of
+/// the others. A function of its own over restrict-qualified copies of the pointers, written
+/// without branches, so that the compiler puts it in vector lanes (inside a lambda that captures
+/// by reference it reloads every pointer at each particle and stays scalar). Returns the largest
+/// squared displacement of a free particle since the last list build (kTrack).
+template <bool kTrack, bool kExternal>
+double update_particles(const UpdateArrays& a, std::size_t lo, std::size_t hi, double dt,
+                        double alpha, Vec3 g, NeighborList::BuildPositions built) {
+  double* __restrict px = a.x;
+  double* __restrict py = a.y;
+  double* __restrict pz = a.z;
+  double* __restrict vx = a.vx;
+  double* __restrict vy = a.vy;
+  double* __restrict vz = a.vz;
+  double* __restrict wx = a.wx;
+  double* __restrict wy = a.wy;
+  double* __restrict wz = a.wz;
+  double* __restrict fx = a.fx;
+  double* __restrict fy = a.fy;
+  double* __restrict fz = a.fz;
+  const double* __restrict tx = a.tx;
+  const double* __restrict ty = a.ty;
+  const double* __restrict tz = a.tz;
+  const double* __restrict mass = a.mass;
+  const double* __restrict im = a.inv_mass;
+  const double* __restrict ii = a.inv_inertia;
+  const double* __restrict efx = a.efx;
+  const double* __restrict efy = a.efy;
+  const double* __restrict efz = a.efz;
+  const std::uint8_t* __restrict flags = a.flags;
+  const float* __restrict x0 = built.x0;
+  const float* __restrict y0 = built.y0;
+  const float* __restrict z0 = built.z0;
+  const double ox = built.origin.x, oy = built.origin.y, oz = built.origin.z;
+  const auto damped = [alpha, dt](double v, double f, double inv_m) {
+    // Local damping (PFC): F_d = F - alpha |F| sign(v); then Eq. 3.4-3.5. The sign as a
+    // difference of two selections: gcc 12 keeps the integer form (v > 0) - (v < 0) scalar.
+    const double sg = (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.0);
+    return v + (f - alpha * std::abs(f) * sg) * inv_m * dt;
+  };
+  double largest = 0.0;
+#pragma omp simd reduction(max : largest)
+  for (std::size_t i = lo; i < hi; ++i) {
+    // Every operand is loaded whatever the flags, so that the selections below are blends and
+    // not branches (a load under a condition keeps the loop scalar).
+    const std::uint8_t fl = flags[i];
+    const bool removed = (fl & flag_removed) != 0;
+    const bool free = (fl & (flag_removed | flag_fixed)) == 0;
+    const double m = mass[i], inv_m = im[i], inv_i = ii[i];
+    const double v0 = vx[i], v1 = vy[i], v2 = vz[i];
+    const double w0 = wx[i], w1 = wy[i], w2 = wz[i];
+    const double c0 = fx[i], c1 = fy[i], c2 = fz[i];
+    double f0 = c0 + m * g.x;  // Eq. 3.6: contact + external (fluid) + gravity
+    double f1 = c1 + m * g.y;
+    double f2 = c2 + m * g.z;
+    if constexpr (kExternal) {
+      f0 += efx[i];
+      f1 += efy[i];
+      f2 += efz[i];
+    }
+    const double ux = free ? damped(v0, f0, inv_m) : v0;
+    const double uy = free ? damped(v1, f1, inv_m) : v1;
+    const double uz = free ? damped(v2, f2, inv_m) : v2;
+    wx[i] = free ? damped(w0, tx[i], inv_i) : w0;
+    wy[i] = free ? damped(w1, ty[i], inv_i) : w1;
+    wz[i] = free ? damped(w2, tz[i], inv_i) : w2;
+    vx[i] = ux;
+    vy[i] = uy;
+    vz[i] = uz;
+    const double x = px[i], y = py[i], z = pz[i];
+    const double qx = removed ? x : x + ux * dt;
+    const double qy = removed ? y : y + uy * dt;
+    const double qz = removed ? z : z + uz * dt;
+    px[i] = qx;
+    py[i] = qy;
+    pz[i] = qz;
+    if constexpr (kTrack) {
+      // NeighborList::displacement_squared, for the free particles.
+      const double dx = qx - ox - x0[i];
+      const double dy = qy - oy - y0[i];
+      const double dz = qz - oz - z0[i];
+      // Zero for the others by a factor, not a selection: gcc 12 keeps a selection between
+      // values converted from single precision scalar here.
+      const double keep = free ? 1.0 : 0.0;
+      largest = std::max(largest, (dx * dx + dy * dy + dz * dz) * keep);
+    }
+    fx[i] = free ? f0 : c0;
+    fy[i] = free ? f1 : c1;
+    fz[i] = free ? f2 : c2;
+  }
+  return largest;
+}
+
 }  // namespace
 
 double EnergyBudget::balance_error() const {
@@ -1011,43 +1113,33 @@ void Simulation::integrate_impl() {
   const bool ext = p.has_external_force();
   const std::size_t nb = buffers_.size();
   if constexpr (!kEnergy) {
-    // Fast path: the same update as below without the energy terms, written per component so
-    // that the compiler keeps everything in registers.
-    double* __restrict px = p.x.data();
-    double* __restrict py = p.y.data();
-    double* __restrict pz = p.z.data();
-    double* __restrict vx = p.vx.data();
-    double* __restrict vy = p.vy.data();
-    double* __restrict vz = p.vz.data();
-    double* __restrict wx = p.wx.data();
-    double* __restrict wy = p.wy.data();
-    double* __restrict wz = p.wz.data();
-    double* __restrict fx = p.fx.data();
-    double* __restrict fy = p.fy.data();
-    double* __restrict fz = p.fz.data();
-    double* __restrict tx = p.tx.data();
-    double* __restrict ty = p.ty.data();
-    double* __restrict tz = p.tz.data();
-    const double* __restrict mass = p.mass.data();
-    const double* __restrict im = p.inv_mass.data();
-    const double* __restrict ii = p.inv_inertia.data();
-    const std::uint8_t* __restrict flags = p.flags.data();
-    auto damped = [alpha, dt](double v, double f, double inv_m) {
-      // Local damping (PFC): F_d = F - alpha |F| sign(v); then Eq. 3.4-3.5.
-      const double sg = static_cast<double>((v > 0.0) - (v < 0.0));
-      return v + (f - alpha * std::abs(f) * sg) * inv_m * dt;
-    };
+    // Fast path: the same update as below without the energy terms (update_particles).
+    const UpdateArrays arrays{p.x.data(),
+                              p.y.data(),
+                              p.z.data(),
+                              p.vx.data(),
+                              p.vy.data(),
+                              p.vz.data(),
+                              p.wx.data(),
+                              p.wy.data(),
+                              p.wz.data(),
+                              p.fx.data(),
+                              p.fy.data(),
+                              p.fz.data(),
+                              p.tx.data(),
+                              p.ty.data(),
+                              p.tz.data(),
+                              p.mass.data(),
+                              p.inv_mass.data(),
+                              p.inv_inertia.data(),
+                              ext ? p.efx.data() : nullptr,
+                              ext ? p.efy.data() : nullptr,
+                              ext ? p.efz.data() : nullptr,
+                              p.flags.data()};
     const NeighborList& nl = neighbors_;
     const bool track = nl.built_for(n);
     double disp2 = 0.0;
-    const double* __restrict efx = ext ? p.efx.data() : nullptr;
-    const double* __restrict efy = ext ? p.efy.data() : nullptr;
-    const double* __restrict efz = ext ? p.efz.data() : nullptr;
     const NeighborList::BuildPositions built = nl.build_positions();
-    // Free particles are integrated, fixed ones keep their velocity and spin and move with it,
-    // removed ones stay; the force arrays keep the resultant (Eq. 3.6) of the free particles and
-    // the contact force of the others. Written without branches, in one variant per case, so
-    // that the compiler puts it in vector lanes.
     const std::size_t dirty_from = nb > 0 ? std::min(buffers_dirty_from_, n) : n;
     buffers_dirty_from_ = n;
     const auto update = [&](auto track_case, auto external_case) {
@@ -1063,9 +1155,16 @@ void Simulation::integrate_impl() {
         const std::size_t share = ((n + nt - 1) / nt + 7) / 8 * 8;
         const std::size_t lo = std::min(n, share * static_cast<std::size_t>(omp_get_thread_num()));
         const std::size_t hi = std::min(n, lo + share);
-        for (std::size_t i = std::max(lo, dirty_from); i < hi; ++i)
-          for (std::size_t b = 0; b < nb; ++b) {
-            double* buf = buffers_[b].data();
+        double* __restrict fx = arrays.fx;
+        double* __restrict fy = arrays.fy;
+        double* __restrict fz = arrays.fz;
+        double* __restrict tx = arrays.tx;
+        double* __restrict ty = arrays.ty;
+        double* __restrict tz = arrays.tz;
+        for (std::size_t b = 0; b < nb; ++b) {
+          double* __restrict buf = buffers_[b].data();
+#pragma omp simd
+          for (std::size_t i = std::max(lo, dirty_from); i < hi; ++i) {
             fx[i] += buf[i];
             fy[i] += buf[n + i];
             fz[i] += buf[2 * n + i];
@@ -1075,45 +1174,8 @@ void Simulation::integrate_impl() {
             buf[i] = buf[n + i] = buf[2 * n + i] = 0.0;
             buf[3 * n + i] = buf[4 * n + i] = buf[5 * n + i] = 0.0;
           }
-#pragma omp simd reduction(max : largest)
-        for (std::size_t i = lo; i < hi; ++i) {
-          const std::uint8_t fl = flags[i];
-          const bool removed = (fl & flag_removed) != 0;
-          const bool free = (fl & (flag_removed | flag_fixed)) == 0;
-          double f0 = fx[i] + mass[i] * g.x;  // Eq. 3.6: contact + external (fluid) + gravity
-          double f1 = fy[i] + mass[i] * g.y;
-          double f2 = fz[i] + mass[i] * g.z;
-          if constexpr (kExternal) {
-            f0 += efx[i];
-            f1 += efy[i];
-            f2 += efz[i];
-          }
-          const double ux = free ? damped(vx[i], f0, im[i]) : vx[i];
-          const double uy = free ? damped(vy[i], f1, im[i]) : vy[i];
-          const double uz = free ? damped(vz[i], f2, im[i]) : vz[i];
-          wx[i] = free ? damped(wx[i], tx[i], ii[i]) : wx[i];
-          wy[i] = free ? damped(wy[i], ty[i], ii[i]) : wy[i];
-          wz[i] = free ? damped(wz[i], tz[i], ii[i]) : wz[i];
-          vx[i] = ux;
-          vy[i] = uy;
-          vz[i] = uz;
-          const double qx = removed ? px[i] : px[i] + ux * dt;
-          const double qy = removed ? py[i] : py[i] + uy * dt;
-          const double qz = removed ? pz[i] : pz[i] + uz * dt;
-          px[i] = qx;
-          py[i] = qy;
-          pz[i] = qz;
-          if constexpr (kTrack) {
-            // NeighborList::displacement_squared, for the free particles.
-            const double dx = qx - built.origin.x - built.x0[i];
-            const double dy = qy - built.origin.y - built.y0[i];
-            const double dz = qz - built.origin.z - built.z0[i];
-            largest = std::max(largest, free ? dx * dx + dy * dy + dz * dz : 0.0);
-          }
-          fx[i] = free ? f0 : fx[i];
-          fy[i] = free ? f1 : fy[i];
-          fz[i] = free ? f2 : fz[i];
         }
+        largest = update_particles<kTrack, kExternal>(arrays, lo, hi, dt, alpha, g, built);
       }
       return largest;
     };
@@ -1125,8 +1187,8 @@ void Simulation::integrate_impl() {
       disp2 = ext ? update(no{}, yes{}) : update(no{}, no{});
     // Fixed particles move too; they are few, checked here.
     for (std::size_t i = 0; i < n && track; ++i)
-      if (flags[i] & flag_fixed)
-        disp2 = std::max(disp2, nl.displacement_squared(i, px[i], py[i], pz[i]));
+      if (p.flags[i] & flag_fixed)
+        disp2 = std::max(disp2, nl.displacement_squared(i, p.x[i], p.y[i], p.z[i]));
     max_displacement2_ = track ? disp2 : -1.0;
     return;
   }
