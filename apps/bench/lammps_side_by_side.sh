@@ -16,6 +16,12 @@
 # On a shared machine both codes are told to yield the CPU while waiting rather than spin:
 # OMP_WAIT_POLICY=passive for our OpenMP threads, mpi_yield_when_idle for the MPI ranks of
 # LAMMPS (set SANDBRIDGE_OMP_WAIT_POLICY=active and LAMMPS_MPI_YIELD=0 on a dedicated machine).
+#
+# One-thread and one-rank runs are pinned to the same CPU (PIN_CPU, the last one by default;
+# PIN_CPU=none leaves them to the scheduler): on a virtual machine the CPUs need not be equally
+# fast (on the 2-core machine of the README, CPU 0, which takes the interrupts, ran the DEM at
+# 7-10.6 M particle-steps/s and CPU 1 at 14.1-14.3 M), and where the scheduler puts a run would
+# otherwise decide the comparison.
 set -euo pipefail
 
 N=${N:-20000}
@@ -74,6 +80,11 @@ run             1
 run             $STEPS
 EOF2
 
+PIN_CPU=${PIN_CPU:-$(($(nproc) - 1))}
+pin() {  # threads_or_ranks: the command prefix that pins a one-thread run
+  if [[ $1 -eq 1 && $PIN_CPU != none ]]; then echo "taskset -c $PIN_CPU"; fi
+}
+
 MPIRUN="mpirun --mca mpi_yield_when_idle ${LAMMPS_MPI_YIELD:-1}"
 [[ $(id -u) -eq 0 ]] && MPIRUN="$MPIRUN --allow-run-as-root"
 export OMP_WAIT_POLICY=${SANDBRIDGE_OMP_WAIT_POLICY:-passive}
@@ -82,7 +93,7 @@ echo "code,threads_or_ranks,run,particle_steps_per_second,bytes_per_particle,max
 lammps_run() {  # ranks run
   local log="$OUT/lammps-$1-$2.log"
   /usr/bin/time -f "%M" -o "$OUT/lammps-$1-$2.rss" \
-    $MPIRUN -np "$1" --bind-to none lmp -in "$OUT/in.granular" -log none > "$log" 2>&1
+    $(pin "$1") $MPIRUN -np "$1" --bind-to none lmp -in "$OUT/in.granular" -log none > "$log" 2>&1
   python3 - "$log" "$OUT/lammps-$1-$2.rss" "$1" "$2" "$N" "$STEPS" >> "$OUT/results.csv" << 'PY'
 import re, sys
 log, rss, ranks, run, n, steps = sys.argv[1:]
@@ -103,7 +114,7 @@ ours_run() {  # threads run name [flags...]: name labels the row (sandbridge, -b
   shift 3
   local dir="$OUT/$name-$threads-$run"
   /usr/bin/time -f "%M" -o "$dir.rss" \
-    $SANDBRIDGE_BENCH --particles "$N" --steps "$STEPS" --threads "$threads" \
+    $(pin "$threads") $SANDBRIDGE_BENCH --particles "$N" --steps "$STEPS" --threads "$threads" \
     --packing "$OUT/packing.data" --output "$dir" "$@" > "$dir.log"
   python3 - "$dir/summary.json" "$dir.rss" "$threads" "$run" "$name" >> "$OUT/results.csv" << 'PY'
 import json, sys
