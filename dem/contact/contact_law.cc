@@ -63,11 +63,9 @@ void ContactParameters::declare_parameters(ParameterSchema& s) {
       "How the linear law's particle contacts are computed: one list entry at a time (scalar), "
       "or eight at a time in AVX-512 lanes (vector; 1.3-1.6 times faster at 20,000 particles, "
       "1.05-1.3 at 100,000, parallel bonds included). The two agree within round-off, but a "
-      "prepared sample "
-      "then differs "
-      "as another realization would; the case files' results were measured with the scalar "
-      "loop. Rolling resistance, water elements and energy book-keeping take the scalar loop "
-      "either way, and so does a build without AVX-512.");
+      "prepared sample then differs as another realization would; the case files' results were "
+      "measured with the scalar loop. Rolling resistance, water elements and energy "
+      "book-keeping take the scalar loop either way, and so does a build without AVX-512.");
   s.leave_subsection();
 }
 

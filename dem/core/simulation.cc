@@ -145,10 +145,9 @@ double update_particles(const UpdateArrays& a, std::size_t lo, std::size_t hi, d
   const float* __restrict z0 = built.z0;
   const double ox = built.origin.x, oy = built.origin.y, oz = built.origin.z;
   const auto damped = [alpha, dt](double v, double f, double inv_m) {
-    // Local damping (PFC): F_d = F - alpha |F| sign(v); then Eq. 3.4-3.5. The sign as a
-    // difference of two selections: gcc 12 keeps the integer form (v > 0) - (v < 0) scalar.
-    const double sg = (v > 0.0 ? 1.0 : 0.0) - (v < 0.0 ? 1.0 : 0.0);
-    return v + (f - alpha * std::abs(f) * sg) * inv_m * dt;
+    // Local damping (PFC): F_d = F - alpha |F| sign(v); then Eq. 3.4-3.5. sign() selects
+    // between constants, which gcc 12 vectorises (the integer form (v > 0) - (v < 0) it did not).
+    return v + (f - alpha * std::abs(f) * sign(v)) * inv_m * dt;
   };
   double largest = 0.0;
 #pragma omp simd reduction(max : largest)
