@@ -52,6 +52,11 @@ struct PairLoopShare {
   /// The lowest particle the thread's sink writes at: its first block's first particle
   /// (partners j > i), none without blocks.
   std::size_t lowest_written = static_cast<std::size_t>(-1);
+  /// The particles of the thread's blocks, particle_begin..particle_end-1 (empty without blocks).
+  std::size_t particle_begin = 0, particle_end = 0;
+  /// The threads before this one write forces below this particle only: from here on, a
+  /// particle's force is complete once the thread has looped over its block.
+  std::size_t exclusive_from = 0;
 };
 
 PairLoopShare pair_loop_share(const std::vector<NeighborBlock>& blocks, std::size_t n, int t,
@@ -63,8 +68,14 @@ PairLoopShare pair_loop_share(const std::vector<NeighborBlock>& blocks, std::siz
   };
   const std::size_t tt = static_cast<std::size_t>(t);
   PairLoopShare s{first_block(tt), first_block(tt + 1), 0, 0};
-  if (s.first_block < s.end_block)
+  if (s.first_block < s.end_block) {
     s.lowest_written = blocks[s.first_block].begin;
+    s.particle_begin = blocks[s.first_block].begin;
+    s.particle_end = blocks[s.end_block - 1].end;
+  }
+  for (std::size_t b = 0; b < s.first_block; ++b)
+    s.exclusive_from =
+        std::max<std::size_t>({s.exclusive_from, blocks[b].end, blocks[b].partner_end});
   std::size_t reach = 0;  // one past the last particle thread 0 writes at
   for (std::size_t b = 0; b < first_block(1); ++b)
     reach = std::max<std::size_t>({reach, blocks[b].end, blocks[b].partner_end});
@@ -203,6 +214,52 @@ double update_particles(const UpdateArrays& a, std::size_t lo, std::size_t hi, d
 }
 
 }  // namespace
+
+/// The integrator's fast path for one step: integrate() runs it over all particles after the
+/// pair loop, and step() lets the pair loop run it block by block on the particles whose forces
+/// are complete (Simulation::update_runs_in_pair_loop), while their data are still in cache.
+struct UpdateContext {
+  UpdateArrays arrays;
+  std::vector<ParticleArray<double>>* buffers;  // of threads 1..T-1
+  std::size_t n;
+  double dt, alpha;
+  Vec3 g;
+  bool track, external;
+  NeighborList::BuildPositions built;
+
+  /// Adds the threads' buffers into the force and torque of particles lo..hi-1 and zeroes them.
+  void absorb_buffers(std::size_t lo, std::size_t hi) const {
+    double* __restrict fx = arrays.fx;
+    double* __restrict fy = arrays.fy;
+    double* __restrict fz = arrays.fz;
+    double* __restrict tx = arrays.tx;
+    double* __restrict ty = arrays.ty;
+    double* __restrict tz = arrays.tz;
+    for (auto& buffer : *buffers) {
+      double* __restrict buf = buffer.data();
+#pragma omp simd
+      for (std::size_t i = lo; i < hi; ++i) {
+        fx[i] += buf[i];
+        fy[i] += buf[n + i];
+        fz[i] += buf[2 * n + i];
+        tx[i] += buf[3 * n + i];
+        ty[i] += buf[4 * n + i];
+        tz[i] += buf[5 * n + i];
+        buf[i] = buf[n + i] = buf[2 * n + i] = 0.0;
+        buf[3 * n + i] = buf[4 * n + i] = buf[5 * n + i] = 0.0;
+      }
+    }
+  }
+
+  /// update_particles over lo..hi-1; the largest squared displacement since the list build.
+  double update(std::size_t lo, std::size_t hi) const {
+    if (track)
+      return external ? update_particles<true, true>(arrays, lo, hi, dt, alpha, g, built)
+                      : update_particles<true, false>(arrays, lo, hi, dt, alpha, g, built);
+    return external ? update_particles<false, true>(arrays, lo, hi, dt, alpha, g, built)
+                    : update_particles<false, false>(arrays, lo, hi, dt, alpha, g, built);
+  }
+};
 
 double EnergyBudget::balance_error() const {
   const double now = kinetic + strain + contact_damping + friction + local_damping;
@@ -415,9 +472,39 @@ void Simulation::step(long n) {
     setup();
   for (long s = 0; s < n; ++s) {
     find_contacts();
-    compute_forces();
-    integrate();
+    if (update_runs_in_pair_loop()) {
+      compute_forces_and_update();
+      advance_walls_and_clock();
+    } else {
+      compute_forces();
+      integrate();
+    }
   }
+}
+
+bool Simulation::update_runs_in_pair_loop() const {
+#if defined(SANDBRIDGE_LINEAR_PAIR_BATCH)
+  // Only the pair loop's forces act (no walls, bonds or energy terms to add afterwards), so a
+  // particle's force is complete once the loop has passed its block and every thread that
+  // writes it (PairLoopShare::exclusive_from).
+  return !energy_on_ && walls_.empty() && bonds_.broken.empty() && contact_.vector_pair_loop &&
+         contact_.law == ContactLaw::linear && !contact_.rolling_resistance &&
+         contact_extension_ == nullptr && neighbors_.built_for(particles_.size());
+#else
+  return false;
+#endif
+}
+
+void Simulation::compute_forces_and_update() {
+  begin_force_computation();
+  const UpdateContext update = update_context();
+  batched_pair_force_loop<false>(&update);
+  double largest = 0.0;
+  for (const ThreadSums& s : sums_)
+    largest = std::max(largest, s.largest_displacement2);
+  // Every buffer entry the loop wrote was added in and zeroed.
+  buffers_dirty_from_ = particles_.size();
+  finish_displacement_tracking(update.track, largest);
 }
 
 void Simulation::reorder_spatially() {
@@ -522,6 +609,22 @@ void Simulation::find_contacts() {
 }
 
 void Simulation::compute_forces() {
+  begin_force_computation();
+  if (energy_on_) {
+    compute_pair_forces<true>();
+    compute_bond_forces<true>();
+    compute_wall_forces<true>();
+  } else {
+    compute_pair_forces<false>();
+    compute_bond_forces<false>();
+    compute_wall_forces<false>();
+  }
+  for (std::size_t t = 1; t < sums_.size(); ++t)
+    buffers_dirty_from_ = std::min(buffers_dirty_from_, sums_[t].lowest_written);
+  record_bond_breaks();
+}
+
+void Simulation::begin_force_computation() {
   ParticleSystem& p = particles_;
   for (ForceCoupling* c : couplings_) {
     p.enable_external_force();
@@ -541,18 +644,6 @@ void Simulation::compute_forces() {
   bond_failures_.resize(static_cast<std::size_t>(n_threads_));
   for (auto& f : bond_failures_)
     f.clear();
-  if (energy_on_) {
-    compute_pair_forces<true>();
-    compute_bond_forces<true>();
-    compute_wall_forces<true>();
-  } else {
-    compute_pair_forces<false>();
-    compute_bond_forces<false>();
-    compute_wall_forces<false>();
-  }
-  for (std::size_t t = 1; t < sums_.size(); ++t)
-    buffers_dirty_from_ = std::min(buffers_dirty_from_, sums_[t].lowest_written);
-  record_bond_breaks();
 }
 
 void Simulation::map_bonds_to_pairs() {
@@ -798,7 +889,7 @@ void Simulation::pair_force_loop() {
 }
 
 template <bool kBonded>
-bool Simulation::batched_pair_force_loop() {
+bool Simulation::batched_pair_force_loop(const UpdateContext* fused) {
 #if defined(SANDBRIDGE_LINEAR_PAIR_BATCH)
   ParticleSystem& p = particles_;
   std::vector<NeighborBlock>& blocks = neighbors_.blocks();
@@ -832,8 +923,15 @@ bool Simulation::batched_pair_force_loop() {
     auto& failures = bond_failures_[static_cast<std::size_t>(t)];
     std::size_t contacts = 0;
     LinearPairLoads loads;
-    const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
+    const int n_threads = omp_get_num_threads();
+    const PairLoopShare share = pair_loop_share(blocks, p.size(), t, n_threads);
     zero_forces(p, share.zero_begin, share.zero_end);
+    // With three threads or more, a thread zeroes particles of the next ones (pair_loop_share),
+    // which must not happen after those have updated them.
+    if (fused != nullptr && n_threads > 2) {
+#pragma omp barrier
+    }
+    double largest_displacement2 = 0.0;
     for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
       const std::uint32_t* bond_of = kBonded ? bond_of_entry_[b].data() : nullptr;
@@ -890,10 +988,31 @@ bool Simulation::batched_pair_force_loop() {
       }
       if (end > first)
         sink.add(current, fi, ti);
+      // The block's particles are done and later blocks read partners beyond it only.
+      const std::size_t done_from = std::max<std::size_t>(blk.begin, share.exclusive_from);
+      if (fused != nullptr && done_from < blk.end) {
+        if (t > 0)
+          fused->absorb_buffers(done_from, blk.end);
+        largest_displacement2 = std::max(largest_displacement2, fused->update(done_from, blk.end));
+      }
+    }
+    if (fused != nullptr) {
+      // The thread's particles that the threads before it write as partners.
+      if (n_threads > 1) {
+#pragma omp barrier
+      }
+      const std::size_t hi = std::min(share.exclusive_from, share.particle_end);
+      if (share.particle_begin < hi) {
+        if (t > 0)
+          fused->absorb_buffers(share.particle_begin, hi);
+        largest_displacement2 =
+            std::max(largest_displacement2, fused->update(share.particle_begin, hi));
+      }
     }
     ThreadSums& s = sums_[static_cast<std::size_t>(t)];
     s.lowest_written = std::min(s.lowest_written, share.lowest_written);
     s.contacts += contacts;
+    s.largest_displacement2 = largest_displacement2;
   }
   return true;
 #else
@@ -1084,11 +1203,61 @@ void Simulation::compute_wall_forces() {
   }
 }
 
+UpdateContext Simulation::update_context() {
+  ParticleSystem& p = particles_;
+  const bool ext = p.has_external_force();
+  const UpdateArrays arrays{p.x.data(),
+                            p.y.data(),
+                            p.z.data(),
+                            p.vx.data(),
+                            p.vy.data(),
+                            p.vz.data(),
+                            p.wx.data(),
+                            p.wy.data(),
+                            p.wz.data(),
+                            p.fx.data(),
+                            p.fy.data(),
+                            p.fz.data(),
+                            p.tx.data(),
+                            p.ty.data(),
+                            p.tz.data(),
+                            p.mass.data(),
+                            p.inv_mass.data(),
+                            p.inv_inertia.data(),
+                            ext ? p.efx.data() : nullptr,
+                            ext ? p.efy.data() : nullptr,
+                            ext ? p.efz.data() : nullptr,
+                            p.flags.data()};
+  return UpdateContext{arrays,
+                       &buffers_,
+                       p.size(),
+                       dt_,
+                       integration_.local_damping,
+                       integration_.gravity,
+                       neighbors_.built_for(p.size()),
+                       ext,
+                       neighbors_.build_positions()};
+}
+
+void Simulation::finish_displacement_tracking(bool track, double largest_free) {
+  const ParticleSystem& p = particles_;
+  // Fixed particles move too; they are few, checked here.
+  for (std::size_t i = 0; i < p.size() && track; ++i)
+    if (p.flags[i] & flag_fixed)
+      largest_free =
+          std::max(largest_free, neighbors_.displacement_squared(i, p.x[i], p.y[i], p.z[i]));
+  max_displacement2_ = track ? largest_free : -1.0;
+}
+
 void Simulation::integrate() {
   if (energy_on_)
     integrate_impl<true>();
   else
     integrate_impl<false>();
+  advance_walls_and_clock();
+}
+
+void Simulation::advance_walls_and_clock() {
   for (auto& w : walls_) {
     const Vec3 v_before = w.velocity;
     const double vr_before = w.radial_velocity;
@@ -1113,82 +1282,23 @@ void Simulation::integrate_impl() {
   const std::size_t nb = buffers_.size();
   if constexpr (!kEnergy) {
     // Fast path: the same update as below without the energy terms (update_particles).
-    const UpdateArrays arrays{p.x.data(),
-                              p.y.data(),
-                              p.z.data(),
-                              p.vx.data(),
-                              p.vy.data(),
-                              p.vz.data(),
-                              p.wx.data(),
-                              p.wy.data(),
-                              p.wz.data(),
-                              p.fx.data(),
-                              p.fy.data(),
-                              p.fz.data(),
-                              p.tx.data(),
-                              p.ty.data(),
-                              p.tz.data(),
-                              p.mass.data(),
-                              p.inv_mass.data(),
-                              p.inv_inertia.data(),
-                              ext ? p.efx.data() : nullptr,
-                              ext ? p.efy.data() : nullptr,
-                              ext ? p.efz.data() : nullptr,
-                              p.flags.data()};
-    const NeighborList& nl = neighbors_;
-    const bool track = nl.built_for(n);
-    double disp2 = 0.0;
-    const NeighborList::BuildPositions built = nl.build_positions();
+    const UpdateContext update = update_context();
     const std::size_t dirty_from = nb > 0 ? std::min(buffers_dirty_from_, n) : n;
     buffers_dirty_from_ = n;
-    const auto update = [&](auto track_case, auto external_case) {
-      constexpr bool kTrack = decltype(track_case)::value;
-      constexpr bool kExternal = decltype(external_case)::value;
-      double largest = 0.0;
+    double largest = 0.0;
 #pragma omp parallel reduction(max : largest)
-      {
-        // Each thread adds the other threads' contact sums into its own share of the particles
-        // first, so that the update below is one loop without branches in vector lanes.
-        // Shares of whole cache lines: ceil(n / T) rounded up to a multiple of 8.
-        const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
-        const std::size_t share = ((n + nt - 1) / nt + 7) / 8 * 8;
-        const std::size_t lo = std::min(n, share * static_cast<std::size_t>(omp_get_thread_num()));
-        const std::size_t hi = std::min(n, lo + share);
-        double* __restrict fx = arrays.fx;
-        double* __restrict fy = arrays.fy;
-        double* __restrict fz = arrays.fz;
-        double* __restrict tx = arrays.tx;
-        double* __restrict ty = arrays.ty;
-        double* __restrict tz = arrays.tz;
-        for (std::size_t b = 0; b < nb; ++b) {
-          double* __restrict buf = buffers_[b].data();
-#pragma omp simd
-          for (std::size_t i = std::max(lo, dirty_from); i < hi; ++i) {
-            fx[i] += buf[i];
-            fy[i] += buf[n + i];
-            fz[i] += buf[2 * n + i];
-            tx[i] += buf[3 * n + i];
-            ty[i] += buf[4 * n + i];
-            tz[i] += buf[5 * n + i];
-            buf[i] = buf[n + i] = buf[2 * n + i] = 0.0;
-            buf[3 * n + i] = buf[4 * n + i] = buf[5 * n + i] = 0.0;
-          }
-        }
-        largest = update_particles<kTrack, kExternal>(arrays, lo, hi, dt, alpha, g, built);
-      }
-      return largest;
-    };
-    using yes = std::true_type;
-    using no = std::false_type;
-    if (track)
-      disp2 = ext ? update(yes{}, yes{}) : update(yes{}, no{});
-    else
-      disp2 = ext ? update(no{}, yes{}) : update(no{}, no{});
-    // Fixed particles move too; they are few, checked here.
-    for (std::size_t i = 0; i < n && track; ++i)
-      if (p.flags[i] & flag_fixed)
-        disp2 = std::max(disp2, nl.displacement_squared(i, p.x[i], p.y[i], p.z[i]));
-    max_displacement2_ = track ? disp2 : -1.0;
+    {
+      // Each thread adds the other threads' contact sums into its own share of the particles
+      // first, so that the update is one loop without branches in vector lanes.
+      // Shares of whole cache lines: ceil(n / T) rounded up to a multiple of 8.
+      const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+      const std::size_t share = ((n + nt - 1) / nt + 7) / 8 * 8;
+      const std::size_t lo = std::min(n, share * static_cast<std::size_t>(omp_get_thread_num()));
+      const std::size_t hi = std::min(n, lo + share);
+      update.absorb_buffers(std::max(lo, dirty_from), hi);
+      largest = update.update(lo, hi);
+    }
+    finish_displacement_tracking(update.track, largest);
     return;
   }
   const std::size_t dirty_from = buffers_dirty_from_;

@@ -50,6 +50,8 @@ BondParameters lattice_bonds() {
 struct RunOptions {
   bool batched = true;
   bool bonded = false;
+  /// Steps as compute_forces() then integrate(), never the update inside the pair loop.
+  bool separate_passes = false;
 };
 
 /// Positions, velocity x and spin z of every sphere after `steps`, then the number of bonds
@@ -64,7 +66,15 @@ std::vector<double> run(int threads, int steps, RunOptions options = {}) {
   sim.setup();
   if (options.bonded)
     sim.bond_contacts(lattice_bonds(), 11);
-  sim.step(steps);
+  if (options.separate_passes) {
+    for (int s = 0; s < steps; ++s) {
+      sim.find_contacts();
+      sim.compute_forces();
+      sim.integrate();
+    }
+  } else {
+    sim.step(steps);
+  }
   std::vector<double> out;
   const auto& p = sim.particles();
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -102,6 +112,17 @@ void expect_round_off(const std::vector<double>& a, const std::vector<double>& b
 
 TEST(Threads, SameThreadCountIsBitIdentical) {
   EXPECT_EQ(run(2, 300), run(2, 300));
+}
+
+TEST(Threads, UpdateInsideThePairLoopIsBitIdenticalToSeparatePasses) {
+  // step() updates each block's particles as soon as the pair loop is done with them; the
+  // arithmetic is that of the update after the loop, so the trajectories are equal bit by bit,
+  // also with three threads, where a thread's particles are partners of two threads before it.
+  for (int threads : {1, 2, 3}) {
+    const std::vector<double> fused = run(threads, 300),
+                              separate = run(threads, 300, {true, false, true});
+    EXPECT_EQ(fused, separate) << threads << " threads";
+  }
 }
 
 TEST(Threads, OneAndTwoThreadsAgreeWithinRoundOff) {
