@@ -162,36 +162,74 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
     int k = static_cast<int>(std::floor((c - origin[a]) / cell[a]));
     return std::min(std::max(k, 0), nc[a] - 1);
   };
-  cell_of_.resize(n);
-  cell_members_.clear();
+  const auto cell_of = [&](std::size_t i) {
+    return (static_cast<std::size_t>(cell_coord(p.z[i], 2)) * nc[1] + cell_coord(p.y[i], 1)) *
+               nc[0] +
+           cell_coord(p.x[i], 0);
+  };
   cell_start_.assign(n_cells + 1, 0);
-  for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t c = static_cast<std::uint32_t>(
-        (static_cast<std::size_t>(cell_coord(p.z[i], 2)) * nc[1] + cell_coord(p.y[i], 1)) * nc[0] +
-        cell_coord(p.x[i], 0));
-    cell_of_[i] = c;
+  for (std::size_t i = 0; i < n; ++i)
     if (!p.is_removed(i))
-      ++cell_start_[c + 1];
-  }
+      ++cell_start_[cell_of(i) + 1];
   for (std::size_t c = 0; c < n_cells; ++c)
     cell_start_[c + 1] += cell_start_[c];
+  // The cells' members in cell order, and beside them their positions relative to the grid
+  // origin in single precision: a cell's candidates are then contiguous, and a row of three
+  // cells along x too. The single-precision distance only screens; the pairs it lets through
+  // are tested again in double precision. The positions of the last build are not needed while
+  // the list is rebuilt (they are set again at the end), so their arrays hold this copy.
   cell_members_.resize(cell_start_[n_cells]);
+  x0_.resize(n);
+  y0_.resize(n);
+  z0_.resize(n);
+  float* const cell_x = x0_.data();
+  float* const cell_y = y0_.data();
+  float* const cell_z = z0_.data();
   {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-      if (!p.is_removed(i))
-        cell_members_[fill[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) {
+      if (p.is_removed(i))
+        continue;
+      const std::uint32_t m = fill[cell_of(i)]++;
+      cell_members_[m] = static_cast<std::uint32_t>(i);
+      cell_x[m] = static_cast<float>(p.x[i] - origin[0]);
+      cell_y[m] = static_cast<float>(p.y[i] - origin[1]);
+      cell_z[m] = static_cast<float>(p.z[i] - origin[2]);
+    }
   }
+  double extent = 0.0;
+  for (int a = 0; a < 3; ++a)
+    extent = std::max(extent, nc[a] * cell[a]);
+  // Single-precision round-off of the coordinates and of the difference: a few ulps of the
+  // grid's extent, with a wide margin.
+  const double screen_margin = 1.0e-5 * extent;
 
   // Visits the candidate partners j > i of particle i with their image shift.
   auto visit = [&](std::size_t i, auto&& emit) {
     if (p.is_removed(i))
       return;
-    const std::uint32_t c = cell_of_[i];
-    const int cx = static_cast<int>(c % nc[0]);
-    const int cy = static_cast<int>((c / nc[0]) % nc[1]);
-    const int cz = static_cast<int>(c / (static_cast<std::size_t>(nc[0]) * nc[1]));
+    const int cx = cell_coord(p.x[i], 0), cy = cell_coord(p.y[i], 1), cz = cell_coord(p.z[i], 2);
     const double xi = p.x[i], yi = p.y[i], zi = p.z[i], ri = p.radius[i];
+    const float fxi = static_cast<float>(xi - origin[0]), fyi = static_cast<float>(yi - origin[1]),
+                fzi = static_cast<float>(zi - origin[2]);
+    const float screen = static_cast<float>(ri + r_max + skin_ + screen_margin);
+    const float screen2 = screen * screen;
+    // Members m0..m1-1 of consecutive cells with image shift s.
+    const auto scan = [&](std::uint32_t m0, std::uint32_t m1, std::uint8_t s) {
+      const Vec3& sv = domain.shift_vector(s);
+      const float sx = static_cast<float>(sv.x), sy = static_cast<float>(sv.y),
+                  sz = static_cast<float>(sv.z);
+      for (std::uint32_t m = m0; m < m1; ++m) {
+        const std::uint32_t j = cell_members_[m];
+        const float ex = cell_x[m] + sx - fxi, ey = cell_y[m] + sy - fyi, ez = cell_z[m] + sz - fzi;
+        if (j <= i || ex * ex + ey * ey + ez * ez >= screen2)
+          continue;
+        const double ddx = p.x[j] + sv.x - xi, ddy = p.y[j] + sv.y - yi, ddz = p.z[j] + sv.z - zi;
+        const double rc = ri + p.radius[j] + skin_;
+        if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc)
+          emit(j, s);
+      }
+    };
     for (int dz = -1; dz <= 1; ++dz) {
       int kz = cz + dz, sz = 0;
       if (kz < 0 || kz >= nc[2]) {
@@ -208,6 +246,12 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
           sy = ky < 0 ? -1 : 1;
           ky -= sy * nc[1];
         }
+        const std::size_t row = (static_cast<std::size_t>(kz) * nc[1] + ky) * nc[0];
+        if (cx >= 1 && cx + 1 < nc[0]) {  // the three cells along x, no image in x
+          scan(cell_start_[row + cx - 1], cell_start_[row + cx + 2],
+               Domain::shift_index(0, sy, sz));
+          continue;
+        }
         for (int dx = -1; dx <= 1; ++dx) {
           int kx = cx + dx, sx = 0;
           if (kx < 0 || kx >= nc[0]) {
@@ -216,19 +260,7 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
             sx = kx < 0 ? -1 : 1;
             kx -= sx * nc[0];
           }
-          const std::uint8_t s = Domain::shift_index(sx, sy, sz);
-          const Vec3& sv = domain.shift_vector(s);
-          const std::size_t k = (static_cast<std::size_t>(kz) * nc[1] + ky) * nc[0] + kx;
-          for (std::uint32_t m = cell_start_[k]; m < cell_start_[k + 1]; ++m) {
-            const std::uint32_t j = cell_members_[m];
-            if (j <= i)
-              continue;
-            const double ddx = p.x[j] + sv.x - xi, ddy = p.y[j] + sv.y - yi,
-                         ddz = p.z[j] + sv.z - zi;
-            const double rc = ri + p.radius[j] + skin_;
-            if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc)
-              emit(j, s);
-          }
+          scan(cell_start_[row + kx], cell_start_[row + kx + 1], Domain::shift_index(sx, sy, sz));
         }
       }
     }
@@ -305,7 +337,6 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
     blocks_[b] = std::move(nb);
   }
   std::vector<std::uint32_t>().swap(cell_members_);
-  std::vector<std::uint32_t>().swap(cell_of_);
   built_n_ = n;
   built_ = true;
   origin_ = domain.lower();

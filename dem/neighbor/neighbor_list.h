@@ -134,7 +134,7 @@ class NeighborList {
   std::vector<float> x0_, y0_, z0_;
   Vec3 origin_;
   // Cell list scratch of a build.
-  std::vector<std::uint32_t> cell_start_, cell_members_, cell_of_;
+  std::vector<std::uint32_t> cell_start_, cell_members_;
 };
 
 }  // namespace sandbridge::dem
