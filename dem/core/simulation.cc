@@ -472,11 +472,12 @@ void Simulation::step(long n) {
     setup();
   for (long s = 0; s < n; ++s) {
     find_contacts();
+    begin_force_computation();
     if (update_runs_in_pair_loop()) {
       compute_forces_and_update();
       advance_walls_and_clock();
     } else {
-      compute_forces();
+      finish_force_computation();
       integrate();
     }
   }
@@ -487,7 +488,8 @@ bool Simulation::update_runs_in_pair_loop() const {
   // Only the pair loop's forces act (no walls, bonds or energy terms to add afterwards), so a
   // particle's force is complete once the loop has passed its block and every thread that
   // writes it (PairLoopShare::exclusive_from).
-  return !energy_on_ && walls_.empty() && bonds_.broken.empty() && contact_.vector_pair_loop &&
+  // Bonds count when each is in the list (map_bonds_to_pairs, in begin_force_computation()).
+  return !energy_on_ && walls_.empty() && unlisted_bonds_.empty() && contact_.vector_pair_loop &&
          contact_.law == ContactLaw::linear && !contact_.rolling_resistance &&
          contact_extension_ == nullptr && neighbors_.built_for(particles_.size());
 #else
@@ -496,9 +498,12 @@ bool Simulation::update_runs_in_pair_loop() const {
 }
 
 void Simulation::compute_forces_and_update() {
-  begin_force_computation();
   const UpdateContext update = update_context();
-  batched_pair_force_loop<false>(&update);
+  if (listed_bonds_ > 0 && bond_map_valid_)
+    batched_pair_force_loop<true>(&update);
+  else
+    batched_pair_force_loop<false>(&update);
+  record_bond_breaks();  // at the positions where the loop found them
   double largest = 0.0;
   for (const ThreadSums& s : sums_)
     largest = std::max(largest, s.largest_displacement2);
@@ -610,6 +615,10 @@ void Simulation::find_contacts() {
 
 void Simulation::compute_forces() {
   begin_force_computation();
+  finish_force_computation();
+}
+
+void Simulation::finish_force_computation() {
   if (energy_on_) {
     compute_pair_forces<true>();
     compute_bond_forces<true>();
@@ -801,7 +810,7 @@ void Simulation::pair_force_loop() {
               const BondFailure mode = parallel_bond_update(pr, nrm, v_rel, wi - wj, dt, st);
               if (mode != BondFailure::none) {
                 bond_broken[bond] = 1;
-                failures.emplace_back(bond, mode);
+                failures.push_back(bond_failure(bond, mode));
               } else {
                 f_pair = parallel_bond_force(st, nrm);
                 m_pair = parallel_bond_moment(st, nrm);
@@ -966,8 +975,9 @@ bool Simulation::batched_pair_force_loop(const UpdateContext* fused) {
           for (unsigned m = broke.tension | broke.shear; m != 0; m &= m - 1) {
             const int l = __builtin_ctz(m);
             bond_broken[bond_of_lane[l]] = 1;
-            failures.emplace_back(bond_of_lane[l], (broke.tension >> l) & 1u ? BondFailure::tension
-                                                                             : BondFailure::shear);
+            failures.push_back(bond_failure(bond_of_lane[l], (broke.tension >> l) & 1u
+                                                                 ? BondFailure::tension
+                                                                 : BondFailure::shear));
           }
         }
         for (unsigned m = loads.active; m != 0; m &= m - 1) {
@@ -1052,7 +1062,7 @@ void Simulation::compute_bond_forces() {
       const BondFailure mode = parallel_bond_update(pr, nrm, v_rel, wi - wj, dt, s);
       if (mode != BondFailure::none) {
         bonds_.broken[b] = 1;
-        failures.emplace_back(b, mode);
+        failures.push_back(bond_failure(b, mode));
         continue;
       }
       const BondLoad load = parallel_bond_load(s, nrm, ai, aj);
@@ -1067,25 +1077,32 @@ void Simulation::compute_bond_forces() {
   }
 }
 
+Simulation::BondFailureRecord Simulation::bond_failure(std::size_t b, BondFailure mode) const {
+  // Where the bond broke: on the line between the centres, at the first grain's radius from its
+  // centre over the sum of the radii. Taken when the break is found, before the grains move.
+  const ParticleSystem& p = particles_;
+  const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
+  const Vec3 d = domain_.minimum_image(p.position(j) - p.position(i));
+  const double f = p.radius[i] / (p.radius[i] + p.radius[j]);
+  return {b, mode, p.position(i) + f * d};
+}
+
 void Simulation::record_bond_breaks() {
   // Breaks in bond order, whatever the thread count.
-  std::vector<std::pair<std::size_t, BondFailure>> all;
+  std::vector<BondFailureRecord> all;
   for (auto& f : bond_failures_)
     all.insert(all.end(), f.begin(), f.end());
   if (all.empty())
     return;
-  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.bond < b.bond; });
   const ParticleSystem& p = particles_;
-  for (const auto& [b, mode] : all) {
-    const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
-    const Vec3 d = domain_.minimum_image(p.position(j) - p.position(i));
-    const double f = p.radius[i] / (p.radius[i] + p.radius[j]);
+  for (const BondFailureRecord& r : all) {
     BondBreak br;
     br.time = time_;
-    br.position = p.position(i) + f * d;
-    br.mode = mode;
-    br.id_i = p.id[i];
-    br.id_j = p.id[j];
+    br.position = r.position;
+    br.mode = r.mode;
+    br.id_i = p.id[bonds_.i[r.bond]];
+    br.id_j = p.id[bonds_.j[r.bond]];
     bonds_.breaks.push_back(br);
   }
 }

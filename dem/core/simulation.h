@@ -220,6 +220,8 @@ class Simulation : public Checkpointable {
   void compute_forces_and_update();
   /// Couplings, thread sums and the bond map at the start of a step's force computation.
   void begin_force_computation();
+  /// The rest of compute_forces(): the pair, bond and wall loops and the bond breaks.
+  void finish_force_computation();
   /// The integrator's fast path for the current state (simulation.cc).
   UpdateContext update_context();
   /// Sets max_displacement2_ from the free particles' largest and the fixed ones.
@@ -287,7 +289,14 @@ class Simulation : public Checkpointable {
   std::size_t listed_bonds_ = 0;
   bool bond_map_valid_ = false;
   std::size_t bond_map_builds_ = 0, bond_map_size_ = 0;
-  std::vector<std::vector<std::pair<std::size_t, BondFailure>>> bond_failures_;  // per thread
+  struct BondFailureRecord {
+    std::size_t bond;
+    BondFailure mode;
+    Vec3 position;
+  };
+  /// The record of bond b breaking now (its position from the grains' current positions).
+  BondFailureRecord bond_failure(std::size_t b, BondFailure mode) const;
+  std::vector<std::vector<BondFailureRecord>> bond_failures_;  // per thread
 };
 
 /// Scope over which a contact extension changes its stiffness or rest overlaps between steps:

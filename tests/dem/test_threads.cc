@@ -52,6 +52,8 @@ struct RunOptions {
   bool bonded = false;
   /// Steps as compute_forces() then integrate(), never the update inside the pair loop.
   bool separate_passes = false;
+  /// Appends each bond break's time and position after the number of intact bonds.
+  bool breaks = false;
 };
 
 /// Positions, velocity x and spin z of every sphere after `steps`, then the number of bonds
@@ -81,6 +83,10 @@ std::vector<double> run(int threads, int steps, RunOptions options = {}) {
     for (double v : {p.x[i], p.y[i], p.z[i], p.vx[i], p.wz[i]})
       out.push_back(v);
   out.push_back(static_cast<double>(sim.bonds().n_intact()));
+  if (options.breaks)
+    for (const BondBreak& b : sim.bonds().breaks)
+      for (double v : {b.time, b.position.x, b.position.y, b.position.z})
+        out.push_back(v);
   return out;
 }
 
@@ -121,6 +127,19 @@ TEST(Threads, UpdateInsideThePairLoopIsBitIdenticalToSeparatePasses) {
   for (int threads : {1, 2, 3}) {
     const std::vector<double> fused = run(threads, 300),
                               separate = run(threads, 300, {true, false, true});
+    EXPECT_EQ(fused, separate) << threads << " threads";
+  }
+}
+
+TEST(Threads, UpdateInsideTheBondedPairLoopIsBitIdenticalToSeparatePasses) {
+  // As above with parallel bonds, some of which break: the same bonds break at the same times
+  // and places (a break's position is taken where the loop finds it, before the grains move).
+  for (int threads : {1, 2, 3}) {
+    const std::vector<double> fused = run(threads, 300, {true, true, false, true}),
+                              separate = run(threads, 300, {true, true, true, true});
+    const double intact = run(1, 0, {true, true}).back();
+    ASSERT_GT(fused.size(), 5 * 1000 + 1 + 4 * 100) << "at least 100 bonds break";
+    EXPECT_LT(fused[5 * 1000], intact);
     EXPECT_EQ(fused, separate) << threads << " threads";
   }
 }
