@@ -42,57 +42,62 @@ ForceSink thread_sink(int t, ParticleSystem& p, std::vector<ParticleArray<double
 }
 
 /// Work of the pair loops for thread t of T: a contiguous run of the list's blocks (the
-/// partition of schedule(static)), and the particles whose force and torque the thread zeroes
-/// before it starts. Thread 0 adds to the particles' own arrays (thread_sink) at its blocks'
-/// particles and their partners only, and zeroes exactly those; the other threads add to their
-/// buffers and zero the rest of the particles' arrays meanwhile, so no thread waits for another.
+/// partition of schedule(static)). A block is written by its own rows and, as partners j > i, by
+/// rows of blocks before it, down to its lowest writer (Simulation::map_block_writers); with a
+/// periodic box the first blocks also write the last ones. Thread 0 adds to the particles' own
+/// arrays (thread_sink), the other threads to their buffers.
 struct PairLoopShare {
   std::size_t first_block = 0, end_block = 0;
-  std::size_t zero_begin = 0, zero_end = 0;
+  std::size_t thread0_end_block = 0;  ///< thread 0 has blocks 0 .. thread0_end_block-1
+  int thread = 0;
   /// The lowest particle the thread's sink writes at: its first block's first particle
   /// (partners j > i), none without blocks.
   std::size_t lowest_written = static_cast<std::size_t>(-1);
-  /// The particles of the thread's blocks, particle_begin..particle_end-1 (empty without blocks).
-  std::size_t particle_begin = 0, particle_end = 0;
-  /// The threads before this one write forces below this particle only: from here on, a
-  /// particle's force is complete once the thread has looped over its block.
-  std::size_t exclusive_from = 0;
+
+  /// Whether the thread zeroes block c's force and torque arrays before the loop: thread 0 those
+  /// it writes, every thread the rest of its own, so that no thread waits for another.
+  bool zeroes(std::size_t c, std::uint32_t lowest_writer) const {
+    if (lowest_writer < thread0_end_block)
+      return thread == 0;
+    return first_block <= c && c < end_block;
+  }
+  /// Whether a block of the thread's own is written by this thread only (its force is complete
+  /// once the thread has looped over it).
+  bool own_only(std::uint32_t lowest_writer) const { return lowest_writer >= first_block; }
 };
 
-PairLoopShare pair_loop_share(const std::vector<NeighborBlock>& blocks, std::size_t n, int t,
-                              int n_threads) {
-  const std::size_t nb = blocks.size(), nt = static_cast<std::size_t>(n_threads);
-  const auto first_block = [nb, nt](std::size_t k) {
-    const std::size_t q = nb / nt, r = nb % nt;
+PairLoopShare pair_loop_share(const std::vector<NeighborBlock>& blocks, int t, int n_threads) {
+  const std::size_t n_blocks = blocks.size(), nt = static_cast<std::size_t>(n_threads);
+  const auto first_block = [n_blocks, nt](std::size_t k) {
+    const std::size_t q = n_blocks / nt, r = n_blocks % nt;
     return k < r ? k * (q + 1) : k * q + r;
   };
   const std::size_t tt = static_cast<std::size_t>(t);
-  PairLoopShare s{first_block(tt), first_block(tt + 1), 0, 0};
-  if (s.first_block < s.end_block) {
+  PairLoopShare s;
+  s.first_block = first_block(tt);
+  s.end_block = first_block(tt + 1);
+  s.thread0_end_block = first_block(1);
+  s.thread = t;
+  if (s.first_block < s.end_block)
     s.lowest_written = blocks[s.first_block].begin;
-    s.particle_begin = blocks[s.first_block].begin;
-    s.particle_end = blocks[s.end_block - 1].end;
-  }
-  for (std::size_t b = 0; b < s.first_block; ++b)
-    s.exclusive_from =
-        std::max<std::size_t>({s.exclusive_from, blocks[b].end, blocks[b].partner_end});
-  std::size_t reach = 0;  // one past the last particle thread 0 writes at
-  for (std::size_t b = 0; b < first_block(1); ++b)
-    reach = std::max<std::size_t>({reach, blocks[b].end, blocks[b].partner_end});
-  reach = nt == 1 ? n : std::min(reach, n);
-  if (tt == 0) {
-    s.zero_end = reach;
-  } else {
-    const std::size_t rest = n - reach;
-    s.zero_begin = reach + rest * (tt - 1) / (nt - 1);
-    s.zero_end = reach + rest * tt / (nt - 1);
-  }
   return s;
 }
 
 void zero_forces(ParticleSystem& p, std::size_t begin, std::size_t end) {
   for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz})
     std::fill(a->begin() + static_cast<long>(begin), a->begin() + static_cast<long>(end), 0.0);
+}
+
+/// Zeroes the force and torque arrays of the blocks the thread zeroes (PairLoopShare::zeroes),
+/// thread 0 also those of particles beyond the blocks.
+void zero_thread_forces(ParticleSystem& p, const std::vector<NeighborBlock>& blocks,
+                        const std::vector<std::uint32_t>& lowest_writer,
+                        const PairLoopShare& share) {
+  for (std::size_t c = 0; c < blocks.size(); ++c)
+    if (share.zeroes(c, lowest_writer[c]))
+      zero_forces(p, blocks[c].begin, blocks[c].end);
+  if (share.thread == 0)
+    zero_forces(p, blocks.empty() ? 0 : blocks.back().end, p.size());
 }
 
 /// Work a wall does on the particles at this step (J): its contact forces of the step (-force
@@ -485,10 +490,10 @@ void Simulation::step(long n) {
 
 bool Simulation::update_runs_in_pair_loop() const {
 #if defined(SANDBRIDGE_LINEAR_PAIR_BATCH)
-  // Only the pair loop's forces act (no walls, bonds or energy terms to add afterwards), so a
-  // particle's force is complete once the loop has passed its block and every thread that
-  // writes it (PairLoopShare::exclusive_from).
-  // Bonds count when each is in the list (map_bonds_to_pairs, in begin_force_computation()).
+  // Only the pair loop's forces act (no walls, unlisted bonds or energy terms to add afterwards),
+  // so a particle's force is complete once every thread that writes its block has looped over
+  // it (PairLoopShare::own_only). Whether every bond is in the list is known from
+  // map_bonds_to_pairs, in begin_force_computation().
   return !energy_on_ && walls_.empty() && unlisted_bonds_.empty() && contact_.vector_pair_loop &&
          contact_.law == ContactLaw::linear && !contact_.rolling_resistance &&
          contact_extension_ == nullptr && neighbors_.built_for(particles_.size());
@@ -653,6 +658,30 @@ void Simulation::begin_force_computation() {
   bond_failures_.resize(static_cast<std::size_t>(n_threads_));
   for (auto& f : bond_failures_)
     f.clear();
+  if (writer_map_builds_ != neighbors_.n_builds() ||
+      lowest_writer_block_.size() != neighbors_.blocks().size())
+    map_block_writers();
+}
+
+void Simulation::map_block_writers() {
+  const std::vector<NeighborBlock>& blocks = neighbors_.blocks();
+  lowest_writer_block_.resize(blocks.size());
+  for (std::size_t c = 0; c < blocks.size(); ++c)
+    lowest_writer_block_[c] = static_cast<std::uint32_t>(c);
+  // Blocks hold equal runs of particles (the last one fewer).
+  const std::size_t size =
+      blocks.empty() ? 1 : std::max<std::size_t>(1, blocks[0].end - blocks[0].begin);
+  for (std::size_t b = 0; b < blocks.size(); ++b) {
+    std::size_t last = b;  // partners of consecutive entries often share a block
+    for (const std::uint32_t j : blocks[b].partner) {
+      const std::size_t c = j / size;
+      if (c == last)
+        continue;
+      last = c;
+      lowest_writer_block_[c] = std::min(lowest_writer_block_[c], static_cast<std::uint32_t>(b));
+    }
+  }
+  writer_map_builds_ = neighbors_.n_builds();
 }
 
 void Simulation::map_bonds_to_pairs() {
@@ -758,8 +787,8 @@ void Simulation::pair_force_loop() {
     const ForceSink sink = thread_sink(t, p, buffers_);
     ThreadSums local;
     auto& failures = bond_failures_[static_cast<std::size_t>(t)];
-    const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
-    zero_forces(p, share.zero_begin, share.zero_end);
+    const PairLoopShare share = pair_loop_share(blocks, t, omp_get_num_threads());
+    zero_thread_forces(p, blocks, lowest_writer_block_, share);
     for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
       const std::uint32_t* start = blk.start.data();  // by particle index - blk.begin
@@ -933,13 +962,8 @@ bool Simulation::batched_pair_force_loop(const UpdateContext* fused) {
     std::size_t contacts = 0;
     LinearPairLoads loads;
     const int n_threads = omp_get_num_threads();
-    const PairLoopShare share = pair_loop_share(blocks, p.size(), t, n_threads);
-    zero_forces(p, share.zero_begin, share.zero_end);
-    // With three threads or more, a thread zeroes particles of the next ones (pair_loop_share),
-    // which must not happen after those have updated them.
-    if (fused != nullptr && n_threads > 2) {
-#pragma omp barrier
-    }
+    const PairLoopShare share = pair_loop_share(blocks, t, n_threads);
+    zero_thread_forces(p, blocks, lowest_writer_block_, share);
     double largest_displacement2 = 0.0;
     for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
@@ -998,25 +1022,26 @@ bool Simulation::batched_pair_force_loop(const UpdateContext* fused) {
       }
       if (end > first)
         sink.add(current, fi, ti);
-      // The block's particles are done and later blocks read partners beyond it only.
-      const std::size_t done_from = std::max<std::size_t>(blk.begin, share.exclusive_from);
-      if (fused != nullptr && done_from < blk.end) {
+      // The block's forces are complete when no other thread writes it, and later blocks read
+      // partners beyond it only.
+      if (fused != nullptr && share.own_only(lowest_writer_block_[b])) {
         if (t > 0)
-          fused->absorb_buffers(done_from, blk.end);
-        largest_displacement2 = std::max(largest_displacement2, fused->update(done_from, blk.end));
+          fused->absorb_buffers(blk.begin, blk.end);
+        largest_displacement2 = std::max(largest_displacement2, fused->update(blk.begin, blk.end));
       }
     }
     if (fused != nullptr) {
-      // The thread's particles that the threads before it write as partners.
+      // The thread's blocks that threads before it write as partners, once those are done.
       if (n_threads > 1) {
 #pragma omp barrier
       }
-      const std::size_t hi = std::min(share.exclusive_from, share.particle_end);
-      if (share.particle_begin < hi) {
+      for (std::size_t b = share.first_block; b < share.end_block; ++b) {
+        if (share.own_only(lowest_writer_block_[b]))
+          continue;
         if (t > 0)
-          fused->absorb_buffers(share.particle_begin, hi);
+          fused->absorb_buffers(blocks[b].begin, blocks[b].end);
         largest_displacement2 =
-            std::max(largest_displacement2, fused->update(share.particle_begin, hi));
+            std::max(largest_displacement2, fused->update(blocks[b].begin, blocks[b].end));
       }
     }
     ThreadSums& s = sums_[static_cast<std::size_t>(t)];

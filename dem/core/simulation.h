@@ -288,6 +288,12 @@ class Simulation : public Checkpointable {
   std::vector<std::uint32_t> unlisted_bonds_;
   std::size_t listed_bonds_ = 0;
   bool bond_map_valid_ = false;
+  // Per neighbour block, the lowest block whose entries have partners in it (at most itself):
+  // which thread zeroes its forces, and whether its own thread may update it inside the pair
+  // loop (PairLoopShare). Redone after each list build.
+  std::vector<std::uint32_t> lowest_writer_block_;
+  std::size_t writer_map_builds_ = static_cast<std::size_t>(-1);
+  void map_block_writers();
   std::size_t bond_map_builds_ = 0, bond_map_size_ = 0;
   struct BondFailureRecord {
     std::size_t bond;
