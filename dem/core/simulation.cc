@@ -42,62 +42,46 @@ ForceSink thread_sink(int t, ParticleSystem& p, std::vector<ParticleArray<double
 }
 
 /// Work of the pair loops for thread t of T: a contiguous run of the list's blocks (the
-/// partition of schedule(static)). A block is written by its own rows and, as partners j > i, by
-/// rows of blocks before it, down to its lowest writer (Simulation::map_block_writers); with a
-/// periodic box the first blocks also write the last ones. Thread 0 adds to the particles' own
-/// arrays (thread_sink), the other threads to their buffers.
+/// partition of schedule(static)), and the particles whose force and torque the thread zeroes
+/// before it starts. Thread 0 adds to the particles' own arrays (thread_sink) at its blocks'
+/// particles and their partners only, and zeroes exactly those; the other threads add to their
+/// buffers and zero the rest of the particles' arrays meanwhile, so no thread waits for another.
 struct PairLoopShare {
   std::size_t first_block = 0, end_block = 0;
-  std::size_t thread0_end_block = 0;  ///< thread 0 has blocks 0 .. thread0_end_block-1
-  int thread = 0;
+  std::size_t zero_begin = 0, zero_end = 0;
   /// The lowest particle the thread's sink writes at: its first block's first particle
   /// (partners j > i), none without blocks.
   std::size_t lowest_written = static_cast<std::size_t>(-1);
-
-  /// Whether the thread zeroes block c's force and torque arrays before the loop: thread 0 those
-  /// it writes, every thread the rest of its own, so that no thread waits for another.
-  bool zeroes(std::size_t c, std::uint32_t lowest_writer) const {
-    if (lowest_writer < thread0_end_block)
-      return thread == 0;
-    return first_block <= c && c < end_block;
-  }
-  /// Whether a block of the thread's own is written by this thread only (its force is complete
-  /// once the thread has looped over it).
-  bool own_only(std::uint32_t lowest_writer) const { return lowest_writer >= first_block; }
 };
 
-PairLoopShare pair_loop_share(const std::vector<NeighborBlock>& blocks, int t, int n_threads) {
-  const std::size_t n_blocks = blocks.size(), nt = static_cast<std::size_t>(n_threads);
-  const auto first_block = [n_blocks, nt](std::size_t k) {
-    const std::size_t q = n_blocks / nt, r = n_blocks % nt;
+PairLoopShare pair_loop_share(const std::vector<NeighborBlock>& blocks, std::size_t n, int t,
+                              int n_threads) {
+  const std::size_t nb = blocks.size(), nt = static_cast<std::size_t>(n_threads);
+  const auto first_block = [nb, nt](std::size_t k) {
+    const std::size_t q = nb / nt, r = nb % nt;
     return k < r ? k * (q + 1) : k * q + r;
   };
   const std::size_t tt = static_cast<std::size_t>(t);
-  PairLoopShare s;
-  s.first_block = first_block(tt);
-  s.end_block = first_block(tt + 1);
-  s.thread0_end_block = first_block(1);
-  s.thread = t;
+  PairLoopShare s{first_block(tt), first_block(tt + 1), 0, 0};
   if (s.first_block < s.end_block)
     s.lowest_written = blocks[s.first_block].begin;
+  std::size_t reach = 0;  // one past the last particle thread 0 writes at
+  for (std::size_t b = 0; b < first_block(1); ++b)
+    reach = std::max<std::size_t>({reach, blocks[b].end, blocks[b].partner_end});
+  reach = nt == 1 ? n : std::min(reach, n);
+  if (tt == 0) {
+    s.zero_end = reach;
+  } else {
+    const std::size_t rest = n - reach;
+    s.zero_begin = reach + rest * (tt - 1) / (nt - 1);
+    s.zero_end = reach + rest * tt / (nt - 1);
+  }
   return s;
 }
 
 void zero_forces(ParticleSystem& p, std::size_t begin, std::size_t end) {
   for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz})
     std::fill(a->begin() + static_cast<long>(begin), a->begin() + static_cast<long>(end), 0.0);
-}
-
-/// Zeroes the force and torque arrays of the blocks the thread zeroes (PairLoopShare::zeroes),
-/// thread 0 also those of particles beyond the blocks.
-void zero_thread_forces(ParticleSystem& p, const std::vector<NeighborBlock>& blocks,
-                        const std::vector<std::uint32_t>& lowest_writer,
-                        const PairLoopShare& share) {
-  for (std::size_t c = 0; c < blocks.size(); ++c)
-    if (share.zeroes(c, lowest_writer[c]))
-      zero_forces(p, blocks[c].begin, blocks[c].end);
-  if (share.thread == 0)
-    zero_forces(p, blocks.empty() ? 0 : blocks.back().end, p.size());
 }
 
 /// Work a wall does on the particles at this step (J): its contact forces of the step (-force
@@ -219,52 +203,6 @@ double update_particles(const UpdateArrays& a, std::size_t lo, std::size_t hi, d
 }
 
 }  // namespace
-
-/// The integrator's fast path for one step: integrate() runs it over all particles after the
-/// pair loop, and step() lets the pair loop run it block by block on the particles whose forces
-/// are complete (Simulation::update_runs_in_pair_loop), while their data are still in cache.
-struct UpdateContext {
-  UpdateArrays arrays;
-  std::vector<ParticleArray<double>>* buffers;  // of threads 1..T-1
-  std::size_t n;
-  double dt, alpha;
-  Vec3 g;
-  bool track, external;
-  NeighborList::BuildPositions built;
-
-  /// Adds the threads' buffers into the force and torque of particles lo..hi-1 and zeroes them.
-  void absorb_buffers(std::size_t lo, std::size_t hi) const {
-    double* __restrict fx = arrays.fx;
-    double* __restrict fy = arrays.fy;
-    double* __restrict fz = arrays.fz;
-    double* __restrict tx = arrays.tx;
-    double* __restrict ty = arrays.ty;
-    double* __restrict tz = arrays.tz;
-    for (auto& buffer : *buffers) {
-      double* __restrict buf = buffer.data();
-#pragma omp simd
-      for (std::size_t i = lo; i < hi; ++i) {
-        fx[i] += buf[i];
-        fy[i] += buf[n + i];
-        fz[i] += buf[2 * n + i];
-        tx[i] += buf[3 * n + i];
-        ty[i] += buf[4 * n + i];
-        tz[i] += buf[5 * n + i];
-        buf[i] = buf[n + i] = buf[2 * n + i] = 0.0;
-        buf[3 * n + i] = buf[4 * n + i] = buf[5 * n + i] = 0.0;
-      }
-    }
-  }
-
-  /// update_particles over lo..hi-1; the largest squared displacement since the list build.
-  double update(std::size_t lo, std::size_t hi) const {
-    if (track)
-      return external ? update_particles<true, true>(arrays, lo, hi, dt, alpha, g, built)
-                      : update_particles<true, false>(arrays, lo, hi, dt, alpha, g, built);
-    return external ? update_particles<false, true>(arrays, lo, hi, dt, alpha, g, built)
-                    : update_particles<false, false>(arrays, lo, hi, dt, alpha, g, built);
-  }
-};
 
 double EnergyBudget::balance_error() const {
   const double now = kinetic + strain + contact_damping + friction + local_damping;
@@ -477,44 +415,9 @@ void Simulation::step(long n) {
     setup();
   for (long s = 0; s < n; ++s) {
     find_contacts();
-    begin_force_computation();
-    if (update_runs_in_pair_loop()) {
-      compute_forces_and_update();
-      advance_walls_and_clock();
-    } else {
-      finish_force_computation();
-      integrate();
-    }
+    compute_forces();
+    integrate();
   }
-}
-
-bool Simulation::update_runs_in_pair_loop() const {
-#if defined(SANDBRIDGE_LINEAR_PAIR_BATCH)
-  // Only the pair loop's forces act (no walls, unlisted bonds or energy terms to add afterwards),
-  // so a particle's force is complete once every thread that writes its block has looped over
-  // it (PairLoopShare::own_only). Whether every bond is in the list is known from
-  // map_bonds_to_pairs, in begin_force_computation().
-  return !energy_on_ && walls_.empty() && unlisted_bonds_.empty() && contact_.vector_pair_loop &&
-         contact_.law == ContactLaw::linear && !contact_.rolling_resistance &&
-         contact_extension_ == nullptr && neighbors_.built_for(particles_.size());
-#else
-  return false;
-#endif
-}
-
-void Simulation::compute_forces_and_update() {
-  const UpdateContext update = update_context();
-  if (listed_bonds_ > 0 && bond_map_valid_)
-    batched_pair_force_loop<true>(&update);
-  else
-    batched_pair_force_loop<false>(&update);
-  record_bond_breaks();  // at the positions where the loop found them
-  double largest = 0.0;
-  for (const ThreadSums& s : sums_)
-    largest = std::max(largest, s.largest_displacement2);
-  // Every buffer entry the loop wrote was added in and zeroed.
-  buffers_dirty_from_ = particles_.size();
-  finish_displacement_tracking(update.track, largest);
 }
 
 void Simulation::reorder_spatially() {
@@ -619,26 +522,6 @@ void Simulation::find_contacts() {
 }
 
 void Simulation::compute_forces() {
-  begin_force_computation();
-  finish_force_computation();
-}
-
-void Simulation::finish_force_computation() {
-  if (energy_on_) {
-    compute_pair_forces<true>();
-    compute_bond_forces<true>();
-    compute_wall_forces<true>();
-  } else {
-    compute_pair_forces<false>();
-    compute_bond_forces<false>();
-    compute_wall_forces<false>();
-  }
-  for (std::size_t t = 1; t < sums_.size(); ++t)
-    buffers_dirty_from_ = std::min(buffers_dirty_from_, sums_[t].lowest_written);
-  record_bond_breaks();
-}
-
-void Simulation::begin_force_computation() {
   ParticleSystem& p = particles_;
   for (ForceCoupling* c : couplings_) {
     p.enable_external_force();
@@ -658,30 +541,18 @@ void Simulation::begin_force_computation() {
   bond_failures_.resize(static_cast<std::size_t>(n_threads_));
   for (auto& f : bond_failures_)
     f.clear();
-  if (writer_map_builds_ != neighbors_.n_builds() ||
-      lowest_writer_block_.size() != neighbors_.blocks().size())
-    map_block_writers();
-}
-
-void Simulation::map_block_writers() {
-  const std::vector<NeighborBlock>& blocks = neighbors_.blocks();
-  lowest_writer_block_.resize(blocks.size());
-  for (std::size_t c = 0; c < blocks.size(); ++c)
-    lowest_writer_block_[c] = static_cast<std::uint32_t>(c);
-  // Blocks hold equal runs of particles (the last one fewer).
-  const std::size_t size =
-      blocks.empty() ? 1 : std::max<std::size_t>(1, blocks[0].end - blocks[0].begin);
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    std::size_t last = b;  // partners of consecutive entries often share a block
-    for (const std::uint32_t j : blocks[b].partner) {
-      const std::size_t c = j / size;
-      if (c == last)
-        continue;
-      last = c;
-      lowest_writer_block_[c] = std::min(lowest_writer_block_[c], static_cast<std::uint32_t>(b));
-    }
+  if (energy_on_) {
+    compute_pair_forces<true>();
+    compute_bond_forces<true>();
+    compute_wall_forces<true>();
+  } else {
+    compute_pair_forces<false>();
+    compute_bond_forces<false>();
+    compute_wall_forces<false>();
   }
-  writer_map_builds_ = neighbors_.n_builds();
+  for (std::size_t t = 1; t < sums_.size(); ++t)
+    buffers_dirty_from_ = std::min(buffers_dirty_from_, sums_[t].lowest_written);
+  record_bond_breaks();
 }
 
 void Simulation::map_bonds_to_pairs() {
@@ -787,8 +658,8 @@ void Simulation::pair_force_loop() {
     const ForceSink sink = thread_sink(t, p, buffers_);
     ThreadSums local;
     auto& failures = bond_failures_[static_cast<std::size_t>(t)];
-    const PairLoopShare share = pair_loop_share(blocks, t, omp_get_num_threads());
-    zero_thread_forces(p, blocks, lowest_writer_block_, share);
+    const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
+    zero_forces(p, share.zero_begin, share.zero_end);
     for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
       const std::uint32_t* start = blk.start.data();  // by particle index - blk.begin
@@ -839,7 +710,7 @@ void Simulation::pair_force_loop() {
               const BondFailure mode = parallel_bond_update(pr, nrm, v_rel, wi - wj, dt, st);
               if (mode != BondFailure::none) {
                 bond_broken[bond] = 1;
-                failures.push_back(bond_failure(bond, mode));
+                failures.emplace_back(bond, mode);
               } else {
                 f_pair = parallel_bond_force(st, nrm);
                 m_pair = parallel_bond_moment(st, nrm);
@@ -927,7 +798,7 @@ void Simulation::pair_force_loop() {
 }
 
 template <bool kBonded>
-bool Simulation::batched_pair_force_loop(const UpdateContext* fused) {
+bool Simulation::batched_pair_force_loop() {
 #if defined(SANDBRIDGE_LINEAR_PAIR_BATCH)
   ParticleSystem& p = particles_;
   std::vector<NeighborBlock>& blocks = neighbors_.blocks();
@@ -961,10 +832,8 @@ bool Simulation::batched_pair_force_loop(const UpdateContext* fused) {
     auto& failures = bond_failures_[static_cast<std::size_t>(t)];
     std::size_t contacts = 0;
     LinearPairLoads loads;
-    const int n_threads = omp_get_num_threads();
-    const PairLoopShare share = pair_loop_share(blocks, t, n_threads);
-    zero_thread_forces(p, blocks, lowest_writer_block_, share);
-    double largest_displacement2 = 0.0;
+    const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
+    zero_forces(p, share.zero_begin, share.zero_end);
     for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
       const std::uint32_t* bond_of = kBonded ? bond_of_entry_[b].data() : nullptr;
@@ -999,9 +868,8 @@ bool Simulation::batched_pair_force_loop(const UpdateContext* fused) {
           for (unsigned m = broke.tension | broke.shear; m != 0; m &= m - 1) {
             const int l = __builtin_ctz(m);
             bond_broken[bond_of_lane[l]] = 1;
-            failures.push_back(bond_failure(bond_of_lane[l], (broke.tension >> l) & 1u
-                                                                 ? BondFailure::tension
-                                                                 : BondFailure::shear));
+            failures.emplace_back(bond_of_lane[l], (broke.tension >> l) & 1u ? BondFailure::tension
+                                                                             : BondFailure::shear);
           }
         }
         for (unsigned m = loads.active; m != 0; m &= m - 1) {
@@ -1022,32 +890,10 @@ bool Simulation::batched_pair_force_loop(const UpdateContext* fused) {
       }
       if (end > first)
         sink.add(current, fi, ti);
-      // The block's forces are complete when no other thread writes it, and later blocks read
-      // partners beyond it only.
-      if (fused != nullptr && share.own_only(lowest_writer_block_[b])) {
-        if (t > 0)
-          fused->absorb_buffers(blk.begin, blk.end);
-        largest_displacement2 = std::max(largest_displacement2, fused->update(blk.begin, blk.end));
-      }
-    }
-    if (fused != nullptr) {
-      // The thread's blocks that threads before it write as partners, once those are done.
-      if (n_threads > 1) {
-#pragma omp barrier
-      }
-      for (std::size_t b = share.first_block; b < share.end_block; ++b) {
-        if (share.own_only(lowest_writer_block_[b]))
-          continue;
-        if (t > 0)
-          fused->absorb_buffers(blocks[b].begin, blocks[b].end);
-        largest_displacement2 =
-            std::max(largest_displacement2, fused->update(blocks[b].begin, blocks[b].end));
-      }
     }
     ThreadSums& s = sums_[static_cast<std::size_t>(t)];
     s.lowest_written = std::min(s.lowest_written, share.lowest_written);
     s.contacts += contacts;
-    s.largest_displacement2 = largest_displacement2;
   }
   return true;
 #else
@@ -1087,7 +933,7 @@ void Simulation::compute_bond_forces() {
       const BondFailure mode = parallel_bond_update(pr, nrm, v_rel, wi - wj, dt, s);
       if (mode != BondFailure::none) {
         bonds_.broken[b] = 1;
-        failures.push_back(bond_failure(b, mode));
+        failures.emplace_back(b, mode);
         continue;
       }
       const BondLoad load = parallel_bond_load(s, nrm, ai, aj);
@@ -1102,32 +948,25 @@ void Simulation::compute_bond_forces() {
   }
 }
 
-Simulation::BondFailureRecord Simulation::bond_failure(std::size_t b, BondFailure mode) const {
-  // Where the bond broke: on the line between the centres, at the first grain's radius from its
-  // centre over the sum of the radii. Taken when the break is found, before the grains move.
-  const ParticleSystem& p = particles_;
-  const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
-  const Vec3 d = domain_.minimum_image(p.position(j) - p.position(i));
-  const double f = p.radius[i] / (p.radius[i] + p.radius[j]);
-  return {b, mode, p.position(i) + f * d};
-}
-
 void Simulation::record_bond_breaks() {
   // Breaks in bond order, whatever the thread count.
-  std::vector<BondFailureRecord> all;
+  std::vector<std::pair<std::size_t, BondFailure>> all;
   for (auto& f : bond_failures_)
     all.insert(all.end(), f.begin(), f.end());
   if (all.empty())
     return;
-  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.bond < b.bond; });
+  std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   const ParticleSystem& p = particles_;
-  for (const BondFailureRecord& r : all) {
+  for (const auto& [b, mode] : all) {
+    const std::uint32_t i = bonds_.i[b], j = bonds_.j[b];
+    const Vec3 d = domain_.minimum_image(p.position(j) - p.position(i));
+    const double f = p.radius[i] / (p.radius[i] + p.radius[j]);
     BondBreak br;
     br.time = time_;
-    br.position = r.position;
-    br.mode = r.mode;
-    br.id_i = p.id[bonds_.i[r.bond]];
-    br.id_j = p.id[bonds_.j[r.bond]];
+    br.position = p.position(i) + f * d;
+    br.mode = mode;
+    br.id_i = p.id[i];
+    br.id_j = p.id[j];
     bonds_.breaks.push_back(br);
   }
 }
@@ -1245,61 +1084,11 @@ void Simulation::compute_wall_forces() {
   }
 }
 
-UpdateContext Simulation::update_context() {
-  ParticleSystem& p = particles_;
-  const bool ext = p.has_external_force();
-  const UpdateArrays arrays{p.x.data(),
-                            p.y.data(),
-                            p.z.data(),
-                            p.vx.data(),
-                            p.vy.data(),
-                            p.vz.data(),
-                            p.wx.data(),
-                            p.wy.data(),
-                            p.wz.data(),
-                            p.fx.data(),
-                            p.fy.data(),
-                            p.fz.data(),
-                            p.tx.data(),
-                            p.ty.data(),
-                            p.tz.data(),
-                            p.mass.data(),
-                            p.inv_mass.data(),
-                            p.inv_inertia.data(),
-                            ext ? p.efx.data() : nullptr,
-                            ext ? p.efy.data() : nullptr,
-                            ext ? p.efz.data() : nullptr,
-                            p.flags.data()};
-  return UpdateContext{arrays,
-                       &buffers_,
-                       p.size(),
-                       dt_,
-                       integration_.local_damping,
-                       integration_.gravity,
-                       neighbors_.built_for(p.size()),
-                       ext,
-                       neighbors_.build_positions()};
-}
-
-void Simulation::finish_displacement_tracking(bool track, double largest_free) {
-  const ParticleSystem& p = particles_;
-  // Fixed particles move too; they are few, checked here.
-  for (std::size_t i = 0; i < p.size() && track; ++i)
-    if (p.flags[i] & flag_fixed)
-      largest_free =
-          std::max(largest_free, neighbors_.displacement_squared(i, p.x[i], p.y[i], p.z[i]));
-  max_displacement2_ = track ? largest_free : -1.0;
-}
-
 void Simulation::integrate() {
   if (energy_on_)
     integrate_impl<true>();
   else
     integrate_impl<false>();
-  advance_walls_and_clock();
-}
-
-void Simulation::advance_walls_and_clock() {
   for (auto& w : walls_) {
     const Vec3 v_before = w.velocity;
     const double vr_before = w.radial_velocity;
@@ -1324,23 +1113,82 @@ void Simulation::integrate_impl() {
   const std::size_t nb = buffers_.size();
   if constexpr (!kEnergy) {
     // Fast path: the same update as below without the energy terms (update_particles).
-    const UpdateContext update = update_context();
+    const UpdateArrays arrays{p.x.data(),
+                              p.y.data(),
+                              p.z.data(),
+                              p.vx.data(),
+                              p.vy.data(),
+                              p.vz.data(),
+                              p.wx.data(),
+                              p.wy.data(),
+                              p.wz.data(),
+                              p.fx.data(),
+                              p.fy.data(),
+                              p.fz.data(),
+                              p.tx.data(),
+                              p.ty.data(),
+                              p.tz.data(),
+                              p.mass.data(),
+                              p.inv_mass.data(),
+                              p.inv_inertia.data(),
+                              ext ? p.efx.data() : nullptr,
+                              ext ? p.efy.data() : nullptr,
+                              ext ? p.efz.data() : nullptr,
+                              p.flags.data()};
+    const NeighborList& nl = neighbors_;
+    const bool track = nl.built_for(n);
+    double disp2 = 0.0;
+    const NeighborList::BuildPositions built = nl.build_positions();
     const std::size_t dirty_from = nb > 0 ? std::min(buffers_dirty_from_, n) : n;
     buffers_dirty_from_ = n;
-    double largest = 0.0;
+    const auto update = [&](auto track_case, auto external_case) {
+      constexpr bool kTrack = decltype(track_case)::value;
+      constexpr bool kExternal = decltype(external_case)::value;
+      double largest = 0.0;
 #pragma omp parallel reduction(max : largest)
-    {
-      // Each thread adds the other threads' contact sums into its own share of the particles
-      // first, so that the update is one loop without branches in vector lanes.
-      // Shares of whole cache lines: ceil(n / T) rounded up to a multiple of 8.
-      const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
-      const std::size_t share = ((n + nt - 1) / nt + 7) / 8 * 8;
-      const std::size_t lo = std::min(n, share * static_cast<std::size_t>(omp_get_thread_num()));
-      const std::size_t hi = std::min(n, lo + share);
-      update.absorb_buffers(std::max(lo, dirty_from), hi);
-      largest = update.update(lo, hi);
-    }
-    finish_displacement_tracking(update.track, largest);
+      {
+        // Each thread adds the other threads' contact sums into its own share of the particles
+        // first, so that the update below is one loop without branches in vector lanes.
+        // Shares of whole cache lines: ceil(n / T) rounded up to a multiple of 8.
+        const std::size_t nt = static_cast<std::size_t>(omp_get_num_threads());
+        const std::size_t share = ((n + nt - 1) / nt + 7) / 8 * 8;
+        const std::size_t lo = std::min(n, share * static_cast<std::size_t>(omp_get_thread_num()));
+        const std::size_t hi = std::min(n, lo + share);
+        double* __restrict fx = arrays.fx;
+        double* __restrict fy = arrays.fy;
+        double* __restrict fz = arrays.fz;
+        double* __restrict tx = arrays.tx;
+        double* __restrict ty = arrays.ty;
+        double* __restrict tz = arrays.tz;
+        for (std::size_t b = 0; b < nb; ++b) {
+          double* __restrict buf = buffers_[b].data();
+#pragma omp simd
+          for (std::size_t i = std::max(lo, dirty_from); i < hi; ++i) {
+            fx[i] += buf[i];
+            fy[i] += buf[n + i];
+            fz[i] += buf[2 * n + i];
+            tx[i] += buf[3 * n + i];
+            ty[i] += buf[4 * n + i];
+            tz[i] += buf[5 * n + i];
+            buf[i] = buf[n + i] = buf[2 * n + i] = 0.0;
+            buf[3 * n + i] = buf[4 * n + i] = buf[5 * n + i] = 0.0;
+          }
+        }
+        largest = update_particles<kTrack, kExternal>(arrays, lo, hi, dt, alpha, g, built);
+      }
+      return largest;
+    };
+    using yes = std::true_type;
+    using no = std::false_type;
+    if (track)
+      disp2 = ext ? update(yes{}, yes{}) : update(yes{}, no{});
+    else
+      disp2 = ext ? update(no{}, yes{}) : update(no{}, no{});
+    // Fixed particles move too; they are few, checked here.
+    for (std::size_t i = 0; i < n && track; ++i)
+      if (p.flags[i] & flag_fixed)
+        disp2 = std::max(disp2, nl.displacement_squared(i, p.x[i], p.y[i], p.z[i]));
+    max_displacement2_ = track ? disp2 : -1.0;
     return;
   }
   const std::size_t dirty_from = buffers_dirty_from_;

@@ -100,8 +100,6 @@ struct ContactStatistics {
   std::size_t n_bonds = 0;  ///< intact bonds
 };
 
-struct UpdateContext;  // the integrator's fast path (simulation.cc)
-
 class Simulation : public Checkpointable {
  public:
   Simulation();
@@ -213,21 +211,7 @@ class Simulation : public Checkpointable {
   /// (contact/linear_pair_batch.h), with the listed bonds updated per entry (kBonded); false
   /// when this build cannot use it.
   template <bool kBonded>
-  bool batched_pair_force_loop(const UpdateContext* fused = nullptr);
-  /// Whether step() can run the integrator's update inside the pair loop.
-  bool update_runs_in_pair_loop() const;
-  /// compute_forces() and integrate() in one pass where update_runs_in_pair_loop().
-  void compute_forces_and_update();
-  /// Couplings, thread sums and the bond map at the start of a step's force computation.
-  void begin_force_computation();
-  /// The rest of compute_forces(): the pair, bond and wall loops and the bond breaks.
-  void finish_force_computation();
-  /// The integrator's fast path for the current state (simulation.cc).
-  UpdateContext update_context();
-  /// Sets max_displacement2_ from the free particles' largest and the fixed ones.
-  void finish_displacement_tracking(bool track, double largest_free);
-  /// Servo walls, wall motion, time and step counter at the end of a step.
-  void advance_walls_and_clock();
+  bool batched_pair_force_loop();
   template <bool kEnergy>
   void compute_bond_forces();
   /// Finds the neighbour-list entry of every intact bond (bond_of_entry_), or lists the bond in
@@ -277,7 +261,6 @@ class Simulation : public Checkpointable {
     double strain = 0.0, damping = 0.0, friction = 0.0, local = 0.0, external = 0.0, kinetic = 0.0;
     std::size_t contacts = 0;
     std::size_t lowest_written = static_cast<std::size_t>(-1);  ///< by the thread's ForceSink
-    double largest_displacement2 = 0.0;  ///< of the particles the thread updated in its pair loop
   };
   std::vector<ThreadSums> sums_;
   // Bonds are updated inside the pair loop, which has the pair's geometry at hand: per neighbour
@@ -288,21 +271,8 @@ class Simulation : public Checkpointable {
   std::vector<std::uint32_t> unlisted_bonds_;
   std::size_t listed_bonds_ = 0;
   bool bond_map_valid_ = false;
-  // Per neighbour block, the lowest block whose entries have partners in it (at most itself):
-  // which thread zeroes its forces, and whether its own thread may update it inside the pair
-  // loop (PairLoopShare). Redone after each list build.
-  std::vector<std::uint32_t> lowest_writer_block_;
-  std::size_t writer_map_builds_ = static_cast<std::size_t>(-1);
-  void map_block_writers();
   std::size_t bond_map_builds_ = 0, bond_map_size_ = 0;
-  struct BondFailureRecord {
-    std::size_t bond;
-    BondFailure mode;
-    Vec3 position;
-  };
-  /// The record of bond b breaking now (its position from the grains' current positions).
-  BondFailureRecord bond_failure(std::size_t b, BondFailure mode) const;
-  std::vector<std::vector<BondFailureRecord>> bond_failures_;  // per thread
+  std::vector<std::vector<std::pair<std::size_t, BondFailure>>> bond_failures_;  // per thread
 };
 
 /// Scope over which a contact extension changes its stiffness or rest overlaps between steps:

@@ -308,7 +308,6 @@ void Simulation::load_checkpoint(const SectionReader& in) {
   particles_.load_checkpoint(*in.subsection("particles"));
   neighbors_.load_checkpoint(*in.subsection("neighbours"));
   bond_map_valid_ = false;  // the bonds are found in the restored list at the next step
-  writer_map_builds_ = static_cast<std::size_t>(-1);  // and the blocks' writers
   bonds_ = read_bonds(*in.subsection("bonds"));
   {
     const auto walls = in.subsection("walls");

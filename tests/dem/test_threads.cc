@@ -50,10 +50,6 @@ BondParameters lattice_bonds() {
 struct RunOptions {
   bool batched = true;
   bool bonded = false;
-  /// Steps as compute_forces() then integrate(), never the update inside the pair loop.
-  bool separate_passes = false;
-  /// Appends each bond break's time and position after the number of intact bonds.
-  bool breaks = false;
 };
 
 /// Positions, velocity x and spin z of every sphere after `steps`, then the number of bonds
@@ -68,25 +64,13 @@ std::vector<double> run(int threads, int steps, RunOptions options = {}) {
   sim.setup();
   if (options.bonded)
     sim.bond_contacts(lattice_bonds(), 11);
-  if (options.separate_passes) {
-    for (int s = 0; s < steps; ++s) {
-      sim.find_contacts();
-      sim.compute_forces();
-      sim.integrate();
-    }
-  } else {
-    sim.step(steps);
-  }
+  sim.step(steps);
   std::vector<double> out;
   const auto& p = sim.particles();
   for (std::size_t i = 0; i < p.size(); ++i)
     for (double v : {p.x[i], p.y[i], p.z[i], p.vx[i], p.wz[i]})
       out.push_back(v);
   out.push_back(static_cast<double>(sim.bonds().n_intact()));
-  if (options.breaks)
-    for (const BondBreak& b : sim.bonds().breaks)
-      for (double v : {b.time, b.position.x, b.position.y, b.position.z})
-        out.push_back(v);
   return out;
 }
 
@@ -118,30 +102,6 @@ void expect_round_off(const std::vector<double>& a, const std::vector<double>& b
 
 TEST(Threads, SameThreadCountIsBitIdentical) {
   EXPECT_EQ(run(2, 300), run(2, 300));
-}
-
-TEST(Threads, UpdateInsideThePairLoopIsBitIdenticalToSeparatePasses) {
-  // step() updates each block's particles as soon as the pair loop is done with them; the
-  // arithmetic is that of the update after the loop, so the trajectories are equal bit by bit,
-  // also with three threads, where a thread's particles are partners of two threads before it.
-  for (int threads : {1, 2, 3}) {
-    const std::vector<double> fused = run(threads, 300),
-                              separate = run(threads, 300, {true, false, true});
-    EXPECT_EQ(fused, separate) << threads << " threads";
-  }
-}
-
-TEST(Threads, UpdateInsideTheBondedPairLoopIsBitIdenticalToSeparatePasses) {
-  // As above with parallel bonds, some of which break: the same bonds break at the same times
-  // and places (a break's position is taken where the loop finds it, before the grains move).
-  for (int threads : {1, 2, 3}) {
-    const std::vector<double> fused = run(threads, 300, {true, true, false, true}),
-                              separate = run(threads, 300, {true, true, true, true});
-    const double intact = run(1, 0, {true, true}).back();
-    ASSERT_GT(fused.size(), 5 * 1000 + 1 + 4 * 100) << "at least 100 bonds break";
-    EXPECT_LT(fused[5 * 1000], intact);
-    EXPECT_EQ(fused, separate) << threads << " threads";
-  }
 }
 
 TEST(Threads, OneAndTwoThreadsAgreeWithinRoundOff) {
