@@ -43,9 +43,10 @@ ForceSink thread_sink(int t, ParticleSystem& p, std::vector<ParticleArray<double
 
 /// Work of the pair loops for thread t of T: a contiguous run of the list's blocks (the
 /// partition of schedule(static)), and the particles whose force and torque the thread zeroes
-/// before it starts. Thread 0 adds to the particles' own arrays (thread_sink) at its blocks'
-/// particles and their partners only, and zeroes exactly those; the other threads add to their
-/// buffers and zero the rest of the particles' arrays meanwhile, so no thread waits for another.
+/// before it starts: those of its own blocks (thread 0 also any beyond the blocks). A thread
+/// writes at partners in later threads' blocks too (in a periodic box the first blocks' partners
+/// include the last ones), so the loops wait for all zeroing to finish before they start;
+/// zeroing by thread 0 up to the farthest partner would leave it most of the arrays.
 struct PairLoopShare {
   std::size_t first_block = 0, end_block = 0;
   std::size_t zero_begin = 0, zero_end = 0;
@@ -63,18 +64,14 @@ PairLoopShare pair_loop_share(const std::vector<NeighborBlock>& blocks, std::siz
   };
   const std::size_t tt = static_cast<std::size_t>(t);
   PairLoopShare s{first_block(tt), first_block(tt + 1), 0, 0};
-  if (s.first_block < s.end_block)
+  if (s.first_block < s.end_block) {
     s.lowest_written = blocks[s.first_block].begin;
-  std::size_t reach = 0;  // one past the last particle thread 0 writes at
-  for (std::size_t b = 0; b < first_block(1); ++b)
-    reach = std::max<std::size_t>({reach, blocks[b].end, blocks[b].partner_end});
-  reach = nt == 1 ? n : std::min(reach, n);
+    s.zero_begin = blocks[s.first_block].begin;
+    s.zero_end = blocks[s.end_block - 1].end;
+  }
   if (tt == 0) {
-    s.zero_end = reach;
-  } else {
-    const std::size_t rest = n - reach;
-    s.zero_begin = reach + rest * (tt - 1) / (nt - 1);
-    s.zero_end = reach + rest * tt / (nt - 1);
+    s.zero_begin = 0;
+    s.zero_end = nb > 0 && nt > 1 ? s.zero_end : n;
   }
   return s;
 }
@@ -660,6 +657,7 @@ void Simulation::pair_force_loop() {
     auto& failures = bond_failures_[static_cast<std::size_t>(t)];
     const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
     zero_forces(p, share.zero_begin, share.zero_end);
+#pragma omp barrier
     for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
       const std::uint32_t* start = blk.start.data();  // by particle index - blk.begin
@@ -834,6 +832,7 @@ bool Simulation::batched_pair_force_loop() {
     LinearPairLoads loads;
     const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
     zero_forces(p, share.zero_begin, share.zero_end);
+#pragma omp barrier
     for (std::size_t b = share.first_block; b < share.end_block; ++b) {
       NeighborBlock& blk = blocks[b];
       const std::uint32_t* bond_of = kBonded ? bond_of_entry_[b].data() : nullptr;
