@@ -9,12 +9,6 @@
 
 namespace sandbridge::dem {
 
-void NeighborBlock::find_partner_end() {
-  partner_end = 0;
-  for (const std::uint32_t j : partner)
-    partner_end = std::max(partner_end, j + 1);
-}
-
 void NeighborList::declare_parameters(ParameterSchema& s) {
   s.enter_subsection("Neighbour search");
   s.declare_real("skin fraction", 0.1, 0.0, 10.0, "1",
@@ -310,7 +304,6 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
     const std::uint32_t n_new = nb.start[m_local];
     nb.partner.assign(partner.begin(), partner.end());
     nb.shift.assign(shift.begin(), shift.end());
-    nb.find_partner_end();
     nb.shear.assign(n_new, Vec3{});
     nb.rolling.assign(rolling_ ? n_new : 0, Vec3{});
     if (b < old_blocks.size()) {

@@ -27,11 +27,6 @@ struct NeighborBlock {
   std::vector<std::uint8_t> shift;
   std::vector<Vec3> shear;
   std::vector<Vec3> rolling;  ///< rolling spring moments (N m); empty unless rolling is on
-  /// One past the largest partner index (0 without pairs): a loop over the block writes the
-  /// forces of particles below max(end, partner_end) only.
-  std::uint32_t partner_end = 0;
-  /// Sets partner_end from partner.
-  void find_partner_end();
 };
 
 class NeighborList {

@@ -94,7 +94,6 @@ void NeighborList::load_checkpoint(const SectionReader& in) {
                      partner.begin() + static_cast<long>(p + n_pairs));
     b.shift.assign(shift.begin() + static_cast<long>(p),
                    shift.begin() + static_cast<long>(p + n_pairs));
-    b.find_partner_end();
     b.shear.resize(n_pairs);
     for (std::size_t m = 0; m < n_pairs; ++m)
       b.shear[m] = {shear[3 * (p + m)], shear[3 * (p + m) + 1], shear[3 * (p + m) + 2]};
