@@ -7,6 +7,10 @@
 #include <cstdio>
 #include <string>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 namespace sandbridge::dem {
 
 void NeighborList::declare_parameters(ParameterSchema& s) {
@@ -197,6 +201,14 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
   // Single-precision round-off of the coordinates and of the difference: a few ulps of the
   // grid's extent, with a wide margin.
   const double screen_margin = 1.0e-5 * extent;
+  // Plain pointers for the scan below: through the captured containers the compiler reloads
+  // each data pointer at every candidate.
+  const std::uint32_t* const members = cell_members_.data();
+  const double* const px = p.x.data();
+  const double* const py = p.y.data();
+  const double* const pz = p.z.data();
+  const double* const radius = p.radius.data();
+  const double skin = skin_;
 
   // Visits the candidate partners j > i of particle i with their image shift.
   auto visit = [&](std::size_t i, auto&& emit) {
@@ -208,21 +220,47 @@ void NeighborList::build(ParticleSystem& p, const Domain& domain) {
                 fzi = static_cast<float>(zi - origin[2]);
     const float screen = static_cast<float>(ri + r_max + skin_ + screen_margin);
     const float screen2 = screen * screen;
+    // The exact test of a candidate that passed the screen.
+    const auto test = [&](std::uint32_t j, const Vec3& sv, std::uint8_t s) {
+      const double ddx = px[j] + sv.x - xi, ddy = py[j] + sv.y - yi, ddz = pz[j] + sv.z - zi;
+      const double rc = ri + radius[j] + skin;
+      if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc)
+        emit(j, s);
+    };
     // Members m0..m1-1 of consecutive cells with image shift s.
     const auto scan = [&](std::uint32_t m0, std::uint32_t m1, std::uint8_t s) {
       const Vec3& sv = domain.shift_vector(s);
       const float sx = static_cast<float>(sv.x), sy = static_cast<float>(sv.y),
                   sz = static_cast<float>(sv.z);
+#if defined(__AVX512F__)
+      // Sixteen candidates per instruction. The screen is the same as below; its round-off,
+      // whatever the order of the operations, is inside screen_margin, and the exact test
+      // decides, so that both forms give the same list.
+      const __m512 vx = _mm512_set1_ps(sx - fxi), vy = _mm512_set1_ps(sy - fyi),
+                   vz = _mm512_set1_ps(sz - fzi), vs2 = _mm512_set1_ps(screen2);
+      const __m512i vi = _mm512_set1_epi32(static_cast<int>(i));
+      for (std::uint32_t m = m0; m < m1; m += 16) {
+        const __mmask16 in =
+            m1 - m >= 16 ? __mmask16{0xffff} : static_cast<__mmask16>((1u << (m1 - m)) - 1u);
+        const __m512 ex = _mm512_add_ps(_mm512_maskz_loadu_ps(in, cell_x + m), vx);
+        const __m512 ey = _mm512_add_ps(_mm512_maskz_loadu_ps(in, cell_y + m), vy);
+        const __m512 ez = _mm512_add_ps(_mm512_maskz_loadu_ps(in, cell_z + m), vz);
+        const __m512 e2 = _mm512_fmadd_ps(ex, ex, _mm512_fmadd_ps(ey, ey, _mm512_mul_ps(ez, ez)));
+        const __m512i jj = _mm512_maskz_loadu_epi32(in, members + m);
+        const __mmask16 near =
+            _mm512_mask_cmp_ps_mask(in, e2, vs2, _CMP_LT_OQ) & _mm512_cmpgt_epu32_mask(jj, vi);
+        for (unsigned bits = near; bits != 0; bits &= bits - 1)
+          test(members[m + static_cast<std::uint32_t>(__builtin_ctz(bits))], sv, s);
+      }
+#else
       for (std::uint32_t m = m0; m < m1; ++m) {
-        const std::uint32_t j = cell_members_[m];
+        const std::uint32_t j = members[m];
         const float ex = cell_x[m] + sx - fxi, ey = cell_y[m] + sy - fyi, ez = cell_z[m] + sz - fzi;
         if (j <= i || ex * ex + ey * ey + ez * ez >= screen2)
           continue;
-        const double ddx = p.x[j] + sv.x - xi, ddy = p.y[j] + sv.y - yi, ddz = p.z[j] + sv.z - zi;
-        const double rc = ri + p.radius[j] + skin_;
-        if (ddx * ddx + ddy * ddy + ddz * ddz < rc * rc)
-          emit(j, s);
+        test(j, sv, s);
       }
+#endif
     };
     for (int dz = -1; dz <= 1; ++dz) {
       int kz = cz + dz, sz = 0;
