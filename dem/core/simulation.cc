@@ -833,7 +833,12 @@ bool Simulation::batched_pair_force_loop() {
     const PairLoopShare share = pair_loop_share(blocks, p.size(), t, omp_get_num_threads());
     zero_forces(p, share.zero_begin, share.zero_end);
 #pragma omp barrier
-    for (std::size_t b = share.first_block; b < share.end_block; ++b) {
+    // The thread's blocks from the last to the first, each block's entries in order. Partners
+    // j > i lie mostly in the next cell layers, that is in the next block or two: walked
+    // backwards, their state was read (and their force written) by the block before, as its
+    // own particles, and is still in cache. (Walking the entries backwards too was slower:
+    // the owners' arrays are then read from high addresses to low.)
+    for (std::size_t b = share.end_block; b-- > share.first_block;) {
       NeighborBlock& blk = blocks[b];
       const std::uint32_t* bond_of = kBonded ? bond_of_entry_[b].data() : nullptr;
       const std::uint32_t count = static_cast<std::uint32_t>(blk.end - blk.begin);
