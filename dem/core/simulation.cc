@@ -17,6 +17,36 @@ namespace sandbridge::dem {
 
 namespace {
 
+#if defined(SANDBRIDGE_LINEAR_PAIR_BATCH)
+/// Asks for the list's entries kListPrefetch ahead of entry k: tangential histories, partners,
+/// image shifts and (bond_of non-null) the bond of each entry. The histories stream through
+/// the pair loop twelve times as fast as any particle array (24 bytes an entry, about four
+/// entries a particle), faster than the hardware prefetcher runs ahead of them: without this
+/// the loop waits on their loads once the list is larger than the cache (README, "Speed of the
+/// DEM").
+constexpr std::uint32_t kListPrefetch = 32;  // entries: four batches of eight
+
+// Both always inlined: a function that only prefetches has no effect gcc would keep, and a call
+// to it is dropped.
+[[gnu::always_inline]] inline void prefetch_at(const void* base, std::size_t bytes) {
+  // Integer arithmetic: the address may lie past the array's end, which a prefetch tolerates.
+  _mm_prefetch(reinterpret_cast<const char*>(reinterpret_cast<std::uintptr_t>(base) + bytes),
+               _MM_HINT_T0);
+}
+
+[[gnu::always_inline]] inline void prefetch_list_ahead(const NeighborBlock& blk, std::uint32_t k,
+                                                       const std::uint32_t* bond_of) {
+  const std::size_t ahead = k + kListPrefetch;
+  // A batch of eight histories spans three cache lines.
+  for (std::size_t line = 0; line < 3; ++line)
+    prefetch_at(blk.shear.data(), ahead * sizeof(Vec3) + 64 * line);
+  prefetch_at(blk.partner.data(), ahead * sizeof(std::uint32_t));
+  prefetch_at(blk.shift.data(), ahead);
+  if (bond_of != nullptr)
+    prefetch_at(bond_of, ahead * sizeof(std::uint32_t));
+}
+#endif
+
 /// Where one thread adds forces and torques: six arrays indexed by particle.
 struct ForceSink {
   double *fx, *fy, *fz, *tx, *ty, *tz;
@@ -850,6 +880,7 @@ bool Simulation::batched_pair_force_loop() {
       alignas(32) std::uint32_t owner[8];
       for (std::uint32_t k = first; k < end; k += 8) {
         const int lanes = static_cast<int>(std::min<std::uint32_t>(8, end - k));
+        prefetch_list_ahead(blk, k, bond_of);
         const __m256i owners = entry_owners(blk.start.data(), count, k, lanes, cursor);
         _mm256_store_si256(reinterpret_cast<__m256i*>(owner), owners);
         __mmask8 bonded = 0;
