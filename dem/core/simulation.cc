@@ -310,7 +310,12 @@ void Simulation::set_threads(int n) {
   n_threads_ = std::max(1, n);
   omp_set_num_threads(n_threads_);
   sums_.assign(static_cast<std::size_t>(n_threads_), ThreadSums{});
+  // Threads 1..T-1 add their forces into buffers of their own: sized now when the simulation
+  // runs already (a thread count changed between steps), at setup() otherwise.
   buffers_.clear();
+  buffers_dirty_from_ = particles_.size();
+  if (set_up_)
+    ensure_buffers();
 }
 
 void Simulation::enable_energy(bool on) {
@@ -532,20 +537,42 @@ void Simulation::find_contacts() {
   const bool rebuild = max_displacement2_ >= 0.0 && neighbors_.built_for(particles_.size())
                            ? max_displacement2_ > 0.25 * neighbors_.skin() * neighbors_.skin()
                            : neighbors_.needs_rebuild(particles_);
-  if (rebuild) {
-    const long every = neighbors_.reorder_interval();
-    if (every > 0 && ++builds_since_reorder_ >= every) {
-      builds_since_reorder_ = 0;
-      reorder_spatially();  // rebuilds the list
-    } else {
-      neighbors_.build(particles_, domain_);
-    }
+  if (!rebuild)
+    return;
+  const long every = neighbors_.reorder_interval();
+  if (every > 0 && ++builds_since_reorder_ >= every) {
+    builds_since_reorder_ = 0;
+    reorder_spatially();  // rebuilds the list
     ensure_buffers();
     max_displacement2_ = 0.0;
-    // An automatic time step follows the stiffness as contacts form and break.
     if (integration_.time_step <= 0.0)
       dt_ = integration_.safety_factor * critical_time_step();
+  } else {
+    rebuild_neighbor_list();
   }
+}
+
+void Simulation::rebuild_neighbor_list() {
+  neighbors_.build(particles_, domain_);
+  ensure_buffers();
+  max_displacement2_ = 0.0;
+  // An automatic time step follows the stiffness as contacts form and break.
+  if (integration_.time_step <= 0.0)
+    dt_ = integration_.safety_factor * critical_time_step();
+}
+
+void Simulation::remove_particle(std::size_t i) {
+  ParticleSystem& p = particles_;
+  p.flags[i] |= flag_removed;
+  p.set_velocity(i, {0, 0, 0});
+  p.set_spin(i, {0, 0, 0});
+  for (auto* a : {&p.fx, &p.fy, &p.fz, &p.tx, &p.ty, &p.tz})
+    (*a)[i] = 0.0;
+}
+
+void Simulation::finish_removals() {
+  if (set_up_)
+    rebuild_neighbor_list();
 }
 
 void Simulation::compute_forces() {
@@ -679,7 +706,7 @@ void Simulation::pair_force_loop() {
   BondState* bond_state = bonds_.state.data();
   const BondProperties* bond_properties = bonds_.properties.data();
 
-#pragma omp parallel
+#pragma omp parallel num_threads(n_threads_)
   {
     const int t = omp_get_thread_num();
     const ForceSink sink = thread_sink(t, p, buffers_);
@@ -853,7 +880,7 @@ bool Simulation::batched_pair_force_loop() {
   std::uint8_t* bond_broken = bonds_.broken.data();
   BondState* bond_state = bonds_.state.data();
   const BondProperties* bond_properties = bonds_.properties.data();
-#pragma omp parallel
+#pragma omp parallel num_threads(n_threads_)
   {
     const int t = omp_get_thread_num();
     const ForceSink sink = thread_sink(t, p, buffers_);
@@ -944,7 +971,7 @@ void Simulation::compute_bond_forces() {
     return;
   ParticleSystem& p = particles_;
   const double dt = dt_;
-#pragma omp parallel
+#pragma omp parallel num_threads(n_threads_)
   {
     const int t = omp_get_thread_num();
     const ForceSink sink = thread_sink(t, p, buffers_);
@@ -1028,7 +1055,7 @@ void Simulation::compute_wall_forces() {
     std::vector<double> fn_sum(static_cast<std::size_t>(nt), 0.0),
         k_sum(static_cast<std::size_t>(nt), 0.0);
     std::vector<long> count(static_cast<std::size_t>(nt), 0);
-#pragma omp parallel
+#pragma omp parallel num_threads(n_threads_)
     {
       const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
       double strain = 0.0, damping = 0.0, friction = 0.0;
@@ -1180,7 +1207,7 @@ void Simulation::integrate_impl() {
       constexpr bool kTrack = decltype(track_case)::value;
       constexpr bool kExternal = decltype(external_case)::value;
       double largest = 0.0;
-#pragma omp parallel reduction(max : largest)
+#pragma omp parallel num_threads(n_threads_) reduction(max : largest)
       {
         // Each thread adds the other threads' contact sums into its own share of the particles
         // first, so that the update below is one loop without branches in vector lanes.
@@ -1228,7 +1255,7 @@ void Simulation::integrate_impl() {
   }
   const std::size_t dirty_from = buffers_dirty_from_;
   buffers_dirty_from_ = n;
-#pragma omp parallel
+#pragma omp parallel num_threads(n_threads_)
   {
     const std::size_t t = static_cast<std::size_t>(omp_get_thread_num());
     double kinetic = 0.0, local = 0.0, external = 0.0;

@@ -171,6 +171,15 @@ class Simulation : public Checkpointable {
   /// Call after moving particles by hand between steps: the next step checks the Verlet
   /// criterion from the positions instead of the displacement tracked by the integrator.
   void invalidate_neighbors() { max_displacement2_ = -1.0; }
+  /// Takes particle i out of the model (produced sand, a drilled grain): flagged removed, at
+  /// rest, with no forces. Call finish_removals() once after a set of removals, before the next
+  /// step.
+  void remove_particle(std::size_t i);
+  /// Rebuilds the neighbour list now, so that removed particles leave it: a removed grain left
+  /// in the list would act as a fixed obstacle on its neighbours until the next rebuild, which
+  /// in a sample near equilibrium may be thousands of steps away. The automatic time step
+  /// follows the new contacts, as at every rebuild.
+  void finish_removals();
   void find_contacts();
   void compute_forces();
   void integrate();
@@ -224,6 +233,9 @@ class Simulation : public Checkpointable {
   template <bool kEnergy>
   void integrate_impl();
   void ensure_buffers();
+  /// The neighbour list built anew from the current positions, the force buffers sized to it
+  /// and the automatic time step recomputed from the new contacts.
+  void rebuild_neighbor_list();
 
   ParticleSystem particles_;
   Domain domain_;

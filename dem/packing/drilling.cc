@@ -104,9 +104,7 @@ DrillResult drill_hole(Simulation& sim, const Vec3& axis_point, const Vec3& axis
   for (std::size_t i : drilled) {
     if (p.is_removed(i))
       continue;
-    p.flags[i] |= flag_removed;
-    p.set_velocity(i, {0, 0, 0});
-    p.set_spin(i, {0, 0, 0});
+    sim.remove_particle(i);
     ++out.n_removed;
     out.removed_mass += p.mass[i];
   }

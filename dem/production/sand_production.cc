@@ -160,13 +160,13 @@ ProductionEvent SandProduction::remove_produced(Simulation& sim) {
     clusters_[c].grains += 1;
     clusters_[c].mass += p.mass[i];
     grains_.push_back({now, p.id[i], p.mass[i], p.radius[i], p.position(i), c});
-    p.flags[i] |= flag_removed;
     event.mass += p.mass[i];
+    sim.remove_particle(i);
   }
   event.grains = leaving.size();
   cumulative_mass_ += event.mass;
   history_.push_back({now, cumulative_mass_, grains_.size()});
-  sim.invalidate_neighbors();  // produced grains leave the neighbour list at the next step
+  sim.finish_removals();  // produced grains leave the neighbour list now
   return event;
 }
 

@@ -10,7 +10,7 @@ if(SANDBRIDGE_DEM_NATIVE)
 endif()
 
 # Sample preparation (packing, consolidation, bonding, drilling) and measurement regions.
-foreach(name sample_preparation measure_sector)
+foreach(name sample_preparation measure_sector threads_sample)
   add_executable(test_dem_${name} test_${name}.cc)
   target_link_libraries(test_dem_${name} PRIVATE sandbridge_dem GTest::gtest_main sandbridge_warnings)
   gtest_discover_tests(test_dem_${name} PROPERTIES LABELS dem)

@@ -48,6 +48,28 @@ TEST(SandProduction, GrainsInsideTheWellAreRemovedAndTheirMassCounted) {
   EXPECT_EQ(production.cumulative_grains(), 2u);
 }
 
+// A produced grain leaves the model at once: a grain pressed against it is free at the next
+// step. Left in the neighbour list until the next rebuild, the removed grain would stay a fixed
+// obstacle, and near equilibrium that rebuild may be thousands of steps away.
+TEST(SandProduction, AProducedGrainExertsNoForceAtTheNextStep) {
+  Simulation sim;
+  testing::make_undamped(sim);
+  // Grain 0 inside a 0.5 mm well, grain 1 outside it, overlapping grain 0 by 1 % of a radius.
+  sim.add_particle({0, 0, 0}, kR, kRho);
+  sim.add_particle({1.99 * kR, 0, 0}, kR, kRho);
+  sim.setup();
+  sim.step(1);
+  ASSERT_GT(sim.particles().fx[1], 0.0);  // pushed away from grain 0
+  SandProduction production(well_of_radius(0.5e-3));
+  ASSERT_EQ(production.remove_produced(sim).grains, 1u);
+  const double v_before = sim.particles().vx[1];
+  sim.step(1);
+  EXPECT_EQ(sim.particles().fx[1], 0.0);
+  EXPECT_EQ(sim.particles().vx[1], v_before);
+  EXPECT_EQ(sim.particles().vx[0], 0.0);  // at rest where it left
+  EXPECT_EQ(sim.statistics().n_contacts, 0u);
+}
+
 TEST(SandProduction, BondedGrainsLeavingTogetherFormOneClusterAndBondsToTheRockAreCut) {
   Simulation sim;
   testing::make_undamped(sim);
