@@ -23,7 +23,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(GTest REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PkgConfig REQUIRED)
-# One HDF5 in every process: the OpenMPI build that deal.II links (DESIGN.md).
+# One HDF5 in every process: the OpenMPI build that deal.II links (docs/architecture.md).
 pkg_check_modules(HDF5_MPI REQUIRED IMPORTED_TARGET hdf5-openmpi)
 find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)
 find_package(Python3 COMPONENTS Interpreter)

@@ -1,10 +1,10 @@
 #pragma once
 // Parameter declarations for dem/ classes, without deal.II.
 //
-// dem/ must not include deal.II (DESIGN.md), yet every class declares its own parameters where it
-// uses them (typed, with ranges and units). A class fills a ParameterSchema in its static
-// declare_parameters() and reads a ParameterValues in parse_parameters(). The bridge turns the
-// schema into deal.II ParameterHandler entries and hands the parsed values back.
+// dem/ must not include deal.II (docs/architecture.md), yet every class declares its own
+// parameters where it uses them (typed, with ranges and units). A class fills a ParameterSchema in
+// its static declare_parameters() and reads a ParameterValues in parse_parameters(). The bridge
+// turns the schema into deal.II ParameterHandler entries and hands the parsed values back.
 
 #include <map>
 #include <stdexcept>

@@ -1,5 +1,6 @@
 # sandbridge_dem_io: particle snapshots (HDF5 + XDMF) for ParaView and checkpoint files. Uses the
-# OpenMPI build of HDF5 that deal.II links, so that one process never holds two HDF5 libraries (DESIGN.md).
+# OpenMPI build of HDF5 that deal.II links, so that one process never holds two HDF5 libraries
+# (docs/architecture.md).
 add_library(sandbridge_dem_io
   particle_snapshot.cc
   checkpoint_file.cc
