@@ -548,6 +548,7 @@ struct SandingProgress : dem::Checkpointable {
   CsvTable iterations;
   long coupling_steps = 0;  ///< DEM steps since the dry state: what checkpoints count
   bool converged = false;
+  std::string last_change;  ///< the largest change of the last iteration, for the log
   double flow_seconds = 0.0, dem_seconds = 0.0, update_seconds = 0.0;
 
   std::string checkpoint_section() const override { return "scene"; }
@@ -723,6 +724,19 @@ void prepare_dry_state(const SandingScene& scene, dem::Simulation& sim,
   res["consolidation_converged"] = consolidated;
 }
 
+/// "largest change 0.12 (permeability) at block (0, 3, 0) [r, theta, z]": what keeps an SPF
+/// iteration from converging, and where.
+std::string describe_change(const spf::UpdateChange& c, const spf::CylindricalGrid& grid) {
+  std::string where;
+  if (c.largest != spf::UpdateChange::Quantity::none) {
+    const auto ijk = grid.block_ijk(c.block);
+    where = " at block (" + std::to_string(ijk[0]) + ", " + std::to_string(ijk[1]) + ", " +
+            std::to_string(ijk[2]) + ") [r, theta, z]";
+  }
+  return "largest change " + dem::format_number(c.max()) + " (" +
+         spf::UpdateChange::name(c.largest) + ")" + where;
+}
+
 /// 3. SPF: flow on the grid, seepage forces, N DEM steps with production, update; repeat. A
 /// checkpoint is written at the start (the dry state, when checkpoints are on) and after every
 /// coupling iteration at which an interval has passed, where the sections hold everything; a
@@ -758,10 +772,13 @@ void run_coupling(const SandingScene& scene, dem::Simulation& sim, dem::SandProd
     state.dem_seconds += r.dem_seconds;
     state.update_seconds += r.update_seconds;
     state.coupling_steps += scene.cycle.dem_steps;
-    state.iterations.rows.push_back({static_cast<double>(state.iterations.rows.size() + 1),
-                                     sim.time(), r.fluxes.well, r.change.max(),
-                                     production.cumulative_mass(), r.flow_seconds, r.dem_seconds,
-                                     r.update_seconds, p0, sH});
+    state.iterations.rows.push_back(
+        {static_cast<double>(state.iterations.rows.size() + 1), sim.time(), r.fluxes.well,
+         r.change.max(), production.cumulative_mass(), r.flow_seconds, r.dem_seconds,
+         r.update_seconds, p0, sH, static_cast<double>(r.change.block)});
+    state.last_change = describe_change(r.change, flow.grid());
+    context.log("SPF iteration " + std::to_string(state.iterations.rows.size()) + ": " +
+                state.last_change);
   };
   const auto t0 = std::chrono::steady_clock::now();
   if (schedule) {
@@ -822,7 +839,9 @@ void run_coupling(const SandingScene& scene, dem::Simulation& sim, dem::SandProd
                  {"dem_seconds", state.dem_seconds},
                  {"well_inflow_m3_per_s", rows.empty() ? 0.0 : rows.back()[2]}};
   context.log("SPF: " + std::to_string(rows.size()) + " iterations" +
-              (scene.schedule ? "" : (state.converged ? ", converged" : ", NOT converged")) +
+              (scene.schedule ? ""
+                              : (state.converged ? ", converged"
+                                                 : ", NOT converged (" + state.last_change + ")")) +
               "; flow solves take " + dem::format_number(100.0 * state.flow_seconds / total) +
               " % of the coupled time");
 
@@ -861,10 +880,10 @@ void run_sanding(const dealii::ParameterHandler& prm, RunContext& context) {
   SandingProgress state;
   state.expect_schedule = scene.schedule.has_value();
   state.expect_shape = scene.material.packing.vessel.shape;
-  state.iterations.columns = {"iteration [1]",      "time [s]",           "well inflow [m^3/s]",
-                              "largest change [1]", "produced sand [kg]", "flow solve [s]",
-                              "DEM steps [s]",      "update [s]",         "outer pressure [Pa]",
-                              "Sigma H [Pa]"};
+  state.iterations.columns = {
+      "iteration [1]",       "time [s]",       "well inflow [m^3/s]",     "largest change [1]",
+      "produced sand [kg]",  "flow solve [s]", "DEM steps [s]",           "update [s]",
+      "outer pressure [Pa]", "Sigma H [Pa]",   "largest change block [1]"};
 
   if (checkpointer.resuming() && !t.flow)
     throw dem::CheckpointError(

@@ -154,6 +154,35 @@ double UpdateChange::max() const {
   return std::max({particles, permeability, porosity});
 }
 
+const char* UpdateChange::name(Quantity q) {
+  switch (q) {
+    case Quantity::particles:
+      return "particle count";
+    case Quantity::permeability:
+      return "permeability";
+    case Quantity::porosity:
+      return "porosity";
+    case Quantity::none:
+      break;
+  }
+  return "none";
+}
+
+void UpdateChange::add(std::size_t b, double particles_change, double permeability_change,
+                       double porosity_change) {
+  const std::pair<double, Quantity> candidates[] = {{particles_change, Quantity::particles},
+                                                    {permeability_change, Quantity::permeability},
+                                                    {porosity_change, Quantity::porosity}};
+  for (const auto& [value, quantity] : candidates)
+    if (value > max() || (largest == Quantity::none && value > 0.0)) {
+      largest = quantity;
+      block = b;
+    }
+  particles = std::max(particles, particles_change);
+  permeability = std::max(permeability, permeability_change);
+  porosity = std::max(porosity, porosity_change);
+}
+
 PermeabilityUpdate::PermeabilityUpdate(const PermeabilityParameters& p, const CylindricalGrid& grid)
     : p_(p), grid_(grid) {
   p_.check();
@@ -203,6 +232,7 @@ UpdateChange PermeabilityUpdate::update(const dem::ParticleSystem& ps) {
   UpdateChange change;
   for (std::size_t b = 0; b < now.size(); ++b) {
     const double k_before = k_[b], n_before = n_[b];
+    const bool was_full = full_[b] != 0;
     const std::size_t n_start = last_[b].n_particles;
     if (!sanding_[b] && now[b].n_particles < n_start) {
       // Onset of sanding: remember the state before it (phi_full, k_0 and n_0 of Eq. 3.22-3.23).
@@ -228,11 +258,14 @@ UpdateChange PermeabilityUpdate::update(const dem::ParticleSystem& ps) {
       k_[b] = kozeny_carman_tortike(k0_[b], phi0_[b], eps_v);  // Eq. 3.19
       n_[b] = phi1;
     }
-    change.particles = std::max(
-        change.particles, relative_change(static_cast<double>(now[b].n_particles),
-                                          static_cast<double>(std::max<std::size_t>(n_start, 1))));
-    change.permeability = std::max(change.permeability, relative_change(k_[b], k_before));
-    change.porosity = std::max(change.porosity, relative_change(n_[b], n_before));
+    // At the upper bounds before and after: the grains in the sphere are no input of the flow.
+    const bool stays_full =
+        was_full && last_[b].porosity >= p_.sanded_porosity && phi1 >= p_.sanded_porosity;
+    const double count_change =
+        stays_full ? 0.0
+                   : relative_change(static_cast<double>(now[b].n_particles),
+                                     static_cast<double>(std::max<std::size_t>(n_start, 1)));
+    change.add(b, count_change, relative_change(k_[b], k_before), relative_change(n_[b], n_before));
   }
   last_ = now;
   return change;

@@ -70,12 +70,25 @@ std::vector<BlockSample> measure_blocks(const CylindricalGrid& grid,
                                         const dem::ParticleSystem& particles, double sphere_size,
                                         const std::vector<double>& inside_fraction = {});
 
-/// Largest relative changes of one update (for the 5 % convergence test of section 3.4.1).
+/// Largest relative changes of one update (for the 5 % convergence test of section 3.4.1), and
+/// where the largest of them is. A block that is fully sanded before and after the update
+/// (porosity at or above the sanded porosity T, Eq. 3.22-3.23) has its permeability and porosity
+/// at their upper bounds whatever grains still pass through its sphere: the count of its one or
+/// two loose grains is no input of the flow, and is not part of the measure (a grain in or out
+/// of a sphere of one grain would be a change of 100 % at every iteration).
 struct UpdateChange {
+  enum class Quantity { none, particles, permeability, porosity };
   double particles = 0.0;
   double permeability = 0.0;
   double porosity = 0.0;
+  Quantity largest = Quantity::none;  ///< which of the three is max()
+  std::size_t block = 0;              ///< the block where max() occurs
   double max() const;
+  /// "particle count", "permeability", "porosity" or "none".
+  static const char* name(Quantity q);
+  /// Folds one block's three changes into the largest so far.
+  void add(std::size_t b, double particles_change, double permeability_change,
+           double porosity_change);
 };
 
 class PermeabilityUpdate : public dem::Checkpointable {

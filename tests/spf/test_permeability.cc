@@ -218,6 +218,56 @@ TEST(PermeabilityUpdate, SandingBranchAndFullySanded) {
               after[b0].porosity, up.permeability()[b0] / kDarcy);
 }
 
+// A fully sanded block keeps the upper bounds of k and phi whatever loose grain passes through
+// its sphere: one grain in or out of an emptied sphere is a 100 % change of its count, and
+// counted it would hold the convergence measure at exactly 1 for as long as grains pass.
+TEST(PermeabilityUpdate, ALooseGrainInAFullySandedBlockIsNoChange) {
+  const CylindricalGrid grid{small_grid()};
+  dem::ParticleSystem ps = lattice(1.05e-3);
+  const PermeabilityParameters pp = unclipped();
+  PermeabilityUpdate up(pp, grid);
+  up.initialise(ps, 0.6 * kDarcy);
+  const std::size_t b5 = 5;
+  const dem::Vec3 c5 = grid.block_centre(b5);
+  const double r5 = measurement_radius(grid, b5, pp.sphere_size);
+  std::size_t loose = ps.size();
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (norm(ps.position(i) - c5) < r5 + 0.5e-3) {
+      if (loose == ps.size() && norm(ps.position(i) - c5) < 0.5 * r5)
+        loose = i;  // the one grain that stays, near the sphere's centre
+      else
+        ps.flags[i] |= dem::flag_removed;
+    }
+  ASSERT_LT(loose, ps.size());
+  const UpdateChange emptied = up.update(ps);
+  ASSERT_TRUE(up.fully_sanded(b5));
+  // The sanding itself is a change: 0.6 D to 100 D, a relative change of 165.7.
+  EXPECT_EQ(emptied.largest, UpdateChange::Quantity::permeability);
+  EXPECT_NEAR(emptied.max(), 100.0 / 0.6 - 1.0, 1e-9);
+  // The grain leaves the sphere and comes back: the flow's inputs stay where they are.
+  const dem::Vec3 home = ps.position(loose);
+  ps.set_position(loose, home + dem::Vec3{0.0, 0.0, 2.0 * r5});
+  const UpdateChange out = up.update(ps);
+  ps.set_position(loose, home);
+  const UpdateChange back = up.update(ps);
+  EXPECT_EQ(up.permeability()[b5], 100 * kDarcy);
+  for (const UpdateChange* c : {&out, &back}) {
+    EXPECT_LT(c->max(), 1e-12) << UpdateChange::name(c->largest) << " at block " << c->block;
+  }
+  // Elsewhere a change is found, and named with its block: block 0 loses half of its sphere.
+  const dem::Vec3 c0 = grid.block_centre(0);
+  const double r0 = measurement_radius(grid, 0, pp.sphere_size);
+  int m = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    if (norm(ps.position(i) - c0) < r0 && (m++ % 2) == 0)
+      ps.flags[i] |= dem::flag_removed;
+  const UpdateChange half = up.update(ps);
+  EXPECT_EQ(half.block, 0u);
+  EXPECT_NEAR(half.particles, 0.5, 0.05);
+  EXPECT_EQ(half.max(), std::max({half.particles, half.permeability, half.porosity}));
+  EXPECT_NE(half.largest, UpdateChange::Quantity::none);
+}
+
 TEST(PermeabilityUpdate, TooFewParticlesNamesTheCount) {
   GridParameters g = small_grid();
   g.n_theta = 200;  // thin sectors: spheres too small for 0.5 mm grains
