@@ -5,6 +5,8 @@
 #include <iostream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "apps/cli/case_reader.h"
 #include "apps/cli/commands.h"
 #include "bridge/run/checkpointer.h"
@@ -146,6 +148,14 @@ std::string first_difference(const std::string& a, const std::string& b) {
 
 // The checkpoint an interrupted run continues from, after checking that the run can be
 // continued: parameters.prm present and unchanged, a checkpoint there, written by this version.
+/// Whether the summary.json of an output folder records a run that failed (which --resume may
+/// continue from its newest checkpoint).
+bool failed_run(const fs::path& summary) {
+  std::ifstream in(summary);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  return j.is_object() && j.value("status", "") == "failed";
+}
+
 fs::path checkpoint_to_resume(const RunOptions& options, std::string& warning) {
   const fs::path dir = options.resume;
   if (!fs::is_directory(dir))
@@ -153,7 +163,7 @@ fs::path checkpoint_to_resume(const RunOptions& options, std::string& warning) {
   if (!fs::exists(dir / "parameters.prm"))
     throw CaseError("--resume '" + dir.string() +
                     "' holds no parameters.prm: it is not the folder of a sandbridge run");
-  if (fs::exists(dir / "summary.json"))
+  if (fs::exists(dir / "summary.json") && !failed_run(dir / "summary.json"))
     throw CaseError("--resume '" + dir.string() +
                     "' holds a run that finished (summary.json); there is nothing to resume");
   const fs::path file = bridge::newest_checkpoint(dir);
@@ -269,15 +279,36 @@ int run_command(const Arguments& args) {
   if (resuming)
     info["resumed_from"] = resume_from.string();
   info["parameters"] = reader.values_as_json();
+  // A run that fails after it started still writes summary.json, with the error, the phase it
+  // failed in and what it had measured; when that cannot be written either (a full disk), the
+  // error stands as it is.
+  const auto record_failure = [&](const std::string& message) {
+    try {
+      context.fail(info, message);
+    } catch (const std::exception& e) {
+      std::cerr << "sandbridge run: error: the failure could not be recorded in summary.json: "
+                << e.what() << "\n";
+    }
+  };
   try {
     scene->run(reader.handler(), context);
   } catch (const std::invalid_argument& e) {
     context.log(std::string("error: ") + e.what());
     std::cerr << "sandbridge run: error: " << options.case_file << ": " << e.what() << "\n";
+    record_failure(e.what());
     return 2;
+  } catch (const dem::CheckpointError& e) {
+    context.log(std::string("error: ") + e.what());
+    std::cerr << "sandbridge run: error: " << e.what() << "\n";
+    // A checkpoint refused on resuming leaves the interrupted run as it was, resumable.
+    if (!resuming)
+      record_failure(e.what());
+    return 1;
   } catch (const std::exception& e) {
     context.log(std::string("error: the run failed: ") + e.what());
-    std::cerr << "sandbridge run: error: the run failed: " << e.what() << "\n";
+    std::cerr << "sandbridge run: error: the run failed in phase '" << context.phase()
+              << "': " << e.what() << "\n";
+    record_failure(e.what());
     return 1;
   }
   context.finish(info);

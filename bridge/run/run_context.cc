@@ -56,6 +56,10 @@ std::string CsvTable::to_string() const {
 RunContext::RunContext(std::filesystem::path output_dir, bool quiet, bool resume)
     : output_dir_(std::move(output_dir)), quiet_(quiet), start_(std::chrono::steady_clock::now()) {
   std::filesystem::create_directories(output_dir_ / "plots");
+  // A resumed run that had failed ended its log: it is continued like an interrupted one.
+  if (resume && !std::filesystem::exists(output_dir_ / partial_log_name) &&
+      std::filesystem::exists(output_dir_ / "log.txt"))
+    std::filesystem::rename(output_dir_ / "log.txt", output_dir_ / partial_log_name);
   // A resumed run continues the interrupted run's log (its times restart from zero).
   log_stream_.open(output_dir_ / partial_log_name, resume ? std::ios::app : std::ios::trunc);
   if (!log_stream_)
@@ -81,6 +85,7 @@ void RunContext::log(const std::string& message) {
 }
 
 Progress RunContext::progress(const std::string& label, const std::string& unit, long total) {
+  phase_ = label;
   return Progress(label, unit, total, [this](const std::string& line) { log(line); });
 }
 
@@ -134,6 +139,19 @@ void RunContext::plot(const std::string& name, const PlotSpec& spec) {
 }
 
 void RunContext::finish(nlohmann::json run_info) {
+  run_info["status"] = "completed";
+  write_summary(std::move(run_info));
+}
+
+void RunContext::fail(nlohmann::json run_info, const std::string& error) {
+  run_info["status"] = "failed";
+  run_info["error"] = error;
+  run_info["failed_in_phase"] = phase_;
+  log("the run failed in phase '" + phase_ + "'; summary.json holds what was measured before");
+  write_summary(std::move(run_info));
+}
+
+void RunContext::write_summary(nlohmann::json run_info) {
   const double wall = elapsed_seconds();
   run_info["results"] = results_;
   nlohmann::json timings = nlohmann::json::object();

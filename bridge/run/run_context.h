@@ -78,13 +78,23 @@ class RunContext {
   /// warning (the CSV data stay) rather than failing the run.
   void plot(const std::string& name, const PlotSpec& spec);
 
-  /// Writes summary.json (run_info merged with results and timings), logs the timing table and
-  /// moves the log into place.
+  /// Names the phase the run is in now (progress() does too), for the summary of a failure.
+  void set_phase(std::string phase) { phase_ = std::move(phase); }
+  const std::string& phase() const { return phase_; }
+
+  /// Writes summary.json (run_info merged with results and timings, "status": "completed"),
+  /// logs the timing table and moves the log into place.
   void finish(nlohmann::json run_info);
+  /// The same for a run that failed: "status": "failed", the error, the phase it failed in and
+  /// the results and timings of the phases before it, so that a late failure loses nothing
+  /// that was measured.
+  void fail(nlohmann::json run_info, const std::string& error);
 
   double elapsed_seconds() const;
 
  private:
+  void write_summary(nlohmann::json run_info);
+
   std::filesystem::path output_dir_;
   RunIdentity identity_;
   std::filesystem::path resume_checkpoint_;
@@ -93,6 +103,7 @@ class RunContext {
   nlohmann::json results_ = nlohmann::json::object();
   PhaseTimer timer_;
   std::chrono::steady_clock::time_point start_;
+  std::string phase_ = "start";
   bool finished_ = false;
 };
 

@@ -642,6 +642,7 @@ void prepare_dry_state(const SandingScene& scene, dem::Simulation& sim,
   auto& res = context.results();
 
   auto t0 = std::chrono::steady_clock::now();
+  context.set_phase("packing");
   const dem::PackingResult packed = dem::pack_by_radius_expansion(sim, scene.material.packing);
   state.walls = packed.walls;
   const dem::VesselWalls& walls = state.walls;
@@ -667,12 +668,15 @@ void prepare_dry_state(const SandingScene& scene, dem::Simulation& sim,
   // same material, so that the sample is dense when the bonds are installed.
   const double friction = sim.contact().friction;
   sim.contact().friction = scene.material.packing.friction;
+  context.set_phase("consolidation to the bonding stress");
   const bool at_bonding_stress = consolidate(t.bonding_stress, t.bonding_stress, t.bonding_stress);
   sim.contact().friction = friction;
+  context.set_phase("bonding");
   const std::size_t n_bonds = scene.material.bond_sample(sim);
   context.log(std::string("consolidation to the bonding stress ") +
               (at_bonding_stress ? "converged" : "did NOT converge") + "; " +
               std::to_string(n_bonds) + " bonds");
+  context.set_phase("consolidation to the far-field stresses");
   const bool consolidated = consolidate(t.sigma_H, t.sigma_h, t.axial_stress);
   context.log(std::string("consolidation to the far-field stresses ") +
               (consolidated ? "converged" : "did NOT converge") + "; time step " +
@@ -681,6 +685,7 @@ void prepare_dry_state(const SandingScene& scene, dem::Simulation& sim,
 
   // 2. Drilling and the dry equilibrium under the far-field stresses.
   t0 = std::chrono::steady_clock::now();
+  context.set_phase("drilling");
   const dem::DrillResult drilled = dem::drill_hole(sim, {frame.axis_x, frame.axis_y, 0.0},
                                                    {0, 0, 1}, t.well_radius, t.drilling_ramp_steps);
   context.log("drilled: " + std::to_string(drilled.n_removed) + " grains removed from the hole");
@@ -697,6 +702,7 @@ void prepare_dry_state(const SandingScene& scene, dem::Simulation& sim,
               " after " + std::to_string(dry.steps) + " steps, unbalanced force ratio " +
               dem::format_number(dry.unbalanced_force_ratio));
 
+  context.set_phase("dry state reports");
   snapshots.write_particles(sim.particles(), sim.time());
   const BreakCounts dry_breaks =
       write_breakout_map(context, "breakout_dry", "Bond breaks, dry (red tension, blue shear)",
@@ -761,6 +767,7 @@ void run_coupling(const SandingScene& scene, dem::Simulation& sim, dem::SandProd
     checkpointer.restore(sections);
     context.results() = state.results;
   } else {
+    context.set_phase("SPF initialisation (measurement spheres of the flow grid)");
     cycle.initialise();
     state.results = context.results();
     if (scene.checkpoint.enabled())
