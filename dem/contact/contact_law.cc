@@ -59,13 +59,14 @@ void ContactParameters::declare_parameters(ParameterSchema& s) {
                  "Viscous rolling damping as a fraction of its critical value "
                  "2 sqrt(I_r k_r), acting while the rolling spring is elastic.");
   s.declare_selection(
-      "pair loop", "scalar", {"scalar", "vector"},
-      "How the linear law's particle contacts are computed: one list entry at a time (scalar), "
-      "or eight at a time in AVX-512 lanes (vector; 1.3-1.6 times faster at 20,000 particles, "
-      "1.05-1.3 at 100,000, parallel bonds included). The two agree within round-off, but a "
-      "prepared sample then differs as another realization would; the case files' results were "
-      "measured with the scalar loop. Rolling resistance, water elements and energy "
-      "book-keeping take the scalar loop either way, and so does a build without AVX-512.");
+      "pair loop", "vector", {"scalar", "vector"},
+      "How the linear law's particle contacts are computed: eight neighbour-list entries at a "
+      "time in AVX-512 lanes, parallel bonds included (vector, the default; about 1.5 times "
+      "as fast as scalar at 20,000 and 100,000 particles), or one at a time (scalar). The two "
+      "agree within round-off; a sample near failure amplifies that into another realization, "
+      "as another seed or thread count would. Hertz-Mindlin contacts, rolling resistance, water "
+      "elements and energy book-keeping take the scalar loop either way, and so does a build "
+      "without AVX-512.");
   s.leave_subsection();
 }
 
