@@ -88,6 +88,18 @@ void run_levels(unsigned int n_levels, const std::vector<fem::LinearSolver>& sol
 
 }  // namespace
 
+namespace {
+void print_bench_fem_usage() {
+  std::printf(
+      "usage: sandbridge bench fem [--refinements L] [--dim 2|3] [--solver direct|iterative|both]"
+      " [--ranks 1-4]\n"
+      "Assembly and solve times of the Biot wellbore problem on L levels of refinement (default "
+      "3),\nin 2D plane strain or 3D (default 2), with the direct solver (MUMPS), the "
+      "AMG-preconditioned\niterative one, or both (default); --ranks R runs the same on R MPI "
+      "ranks beside one.\n");
+}
+}  // namespace
+
 int run_bench_fem(int argc, char** argv) {
   unsigned int n_levels = 3;
   int dim = 2;
@@ -96,6 +108,10 @@ int run_bench_fem(int argc, char** argv) {
                                             fem::LinearSolver::iterative};
   for (int k = 0; k < argc; ++k) {
     const std::string a = argv[k];
+    if (a == "--help" || a == "-h") {
+      print_bench_fem_usage();
+      return 0;
+    }
     if (k + 1 >= argc) {
       std::fprintf(stderr, "sandbridge bench fem: %s needs a value\n", a.c_str());
       return 2;

@@ -59,14 +59,14 @@ void ContactParameters::declare_parameters(ParameterSchema& s) {
                  "Viscous rolling damping as a fraction of its critical value "
                  "2 sqrt(I_r k_r), acting while the rolling spring is elastic.");
   s.declare_selection(
-      "pair loop", "vector", {"scalar", "vector"},
+      "pair loop", "scalar", {"scalar", "vector"},
       "How the linear law's particle contacts are computed: eight neighbour-list entries at a "
-      "time in AVX-512 lanes, parallel bonds included (vector, the default; about 1.5 times "
-      "as fast as scalar at 20,000 and 100,000 particles), or one at a time (scalar). The two "
-      "agree within round-off; a sample near failure amplifies that into another realization, "
-      "as another seed or thread count would. Hertz-Mindlin contacts, rolling resistance, water "
-      "elements and energy book-keeping take the scalar loop either way, and so does a build "
-      "without AVX-512.");
+      "time in AVX-512 lanes, parallel bonds included (vector; about 1.5 times as fast as "
+      "scalar at 20,000 and 100,000 particles; the sanding case files set it), or one at a "
+      "time (scalar, the default). The two agree within round-off; a sample near failure "
+      "amplifies that into another realization, as another seed or thread count would. "
+      "Hertz-Mindlin contacts, rolling resistance, water elements and energy book-keeping take "
+      "the scalar loop either way, and so does a build without AVX-512.");
   s.leave_subsection();
 }
 

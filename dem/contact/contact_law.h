@@ -45,8 +45,8 @@ class ContactParameters {
   double rolling_friction = 0.0;  ///< mu_r: limit moment mu_r R_r F_n (1)
   double rolling_damping = 0.0;   ///< eta_r: fraction of the critical rolling damping (1)
   /// The linear law's contacts eight at a time (contact/linear_pair_batch.h) where the build
-  /// and the case allow it (the default); the scalar loop otherwise.
-  bool vector_pair_loop = true;
+  /// and the case allow it; the scalar loop otherwise (the default).
+  bool vector_pair_loop = false;
 };
 
 }  // namespace sandbridge::dem

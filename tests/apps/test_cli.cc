@@ -61,7 +61,8 @@ TEST_F(Cli, VersionAndHelpOnEverySubcommand) {
   const auto v = run_cli("--version");
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_NE(v.output.find("sandbridge 0."), std::string::npos);
-  for (const char* sub : {"run", "verify", "params", "bench"}) {
+  for (const char* sub :
+       {"run", "verify", "params", "bench", "bench dem", "bench fem", "calibrate"}) {
     const auto h = run_cli(std::string(sub) + " --help");
     EXPECT_EQ(h.exit_code, 0) << sub;
     EXPECT_NE(h.output.find("usage: sandbridge " + std::string(sub)), std::string::npos) << sub;
