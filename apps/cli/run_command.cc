@@ -292,6 +292,8 @@ int run_command(const Arguments& args) {
   };
   try {
     scene->run(reader.handler(), context);
+    context.set_phase("checking the results");
+    context.check_results_are_finite();
   } catch (const std::invalid_argument& e) {
     context.log(std::string("error: ") + e.what());
     std::cerr << "sandbridge run: error: " << options.case_file << ": " << e.what() << "\n";

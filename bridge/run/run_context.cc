@@ -2,10 +2,12 @@
 
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
 #include <sstream>
+#include <vector>
 
 #include "bridge/run/atomic_file.h"
 
@@ -136,6 +138,37 @@ void RunContext::plot(const std::string& name, const PlotSpec& spec) {
     log("warning: plot '" + name + "' was not drawn (" + command + "): " + output);
   else
     log("plot: " + (output_dir_ / "plots" / (name + ".png")).string());
+}
+
+namespace {
+void collect_non_finite(const nlohmann::json& j, const std::string& path,
+                        std::vector<std::string>& out) {
+  if (j.is_number_float() && !std::isfinite(j.get<double>())) {
+    out.push_back(path);
+  } else if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      collect_non_finite(it.value(), path.empty() ? it.key() : path + "/" + it.key(), out);
+  } else if (j.is_array()) {
+    for (std::size_t k = 0; k < j.size(); ++k)
+      collect_non_finite(j[k], path + "[" + std::to_string(k) + "]", out);
+  }
+}
+}  // namespace
+
+void RunContext::check_results_are_finite() const {
+  std::vector<std::string> bad;
+  collect_non_finite(results_, "", bad);
+  if (bad.empty())
+    return;
+  std::string list;
+  for (std::size_t k = 0; k < bad.size() && k < 8; ++k)
+    list += (k ? ", " : "") + bad[k];
+  if (bad.size() > 8)
+    list += " and " + std::to_string(bad.size() - 8) + " more";
+  throw std::runtime_error(std::to_string(bad.size()) +
+                           " result(s) are not finite numbers (NaN or infinite): " + list +
+                           "; the solution overflowed or a solve failed (check the loads, moduli "
+                           "and sizes of the case against physically meaningful values)");
 }
 
 void RunContext::finish(nlohmann::json run_info) {

@@ -78,6 +78,10 @@ class RunContext {
   /// warning (the CSV data stay) rather than failing the run.
   void plot(const std::string& name, const PlotSpec& spec);
 
+  /// Throws std::runtime_error naming every result that is a NaN or an infinity (a result that
+  /// overflowed, or a comparison with one): such a run failed, whatever else it wrote.
+  void check_results_are_finite() const;
+
   /// Names the phase the run is in now (progress() does too), for the summary of a failure.
   void set_phase(std::string phase) { phase_ = std::move(phase); }
   const std::string& phase() const { return phase_; }

@@ -274,7 +274,10 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
       e_tt = e.tt;
     }
     if (std::isfinite(e_rr) && !plastic) {
-      max_elastic_error = std::max({max_elastic_error, std::abs(rr - e_rr), std::abs(tt - e_tt)});
+      // A NaN difference must not vanish into the maximum (std::max drops it): it is the result.
+      for (const double d : {std::abs(rr - e_rr), std::abs(tt - e_tt)})
+        if (!std::isnan(max_elastic_error) && !(d <= max_elastic_error))
+          max_elastic_error = d;
       elastic_scale = std::max({elastic_scale, std::abs(e_rr), std::abs(e_tt)});
     }
     const RisnesPoint rp = risnes.at(r);

@@ -71,6 +71,25 @@ TEST_F(Cli, VersionAndHelpOnEverySubcommand) {
   expect_rejected(run_cli("run --frobnicate x.prm"), {"unknown option '--frobnicate'"});
 }
 
+// Loads that pass their range checks but overflow the solution: every result that is NaN or
+// infinite fails the run (exit 1) and is named, and a comparison with a NaN is not an error of
+// 0 %.
+TEST_F(Cli, NonFiniteResultsFailTheRunAndAreNamed) {
+  const fs::path out = dir_ / "overflow";
+  const auto r = run_cli("run " + std::string(SANDBRIDGE_SOURCE_DIR) +
+                         "/cases/fem-wellbore/fem-wellbore.prm --quiet --output " + out.string() +
+                         " --set 'Loading/Sigma H=1e308' --set 'Loading/Sigma h=1e308'");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("not finite"), std::string::npos) << r.output;
+  std::ifstream in(out / "summary.json");
+  ASSERT_TRUE(in.good());
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["status"], "failed");
+  const std::string error = summary["error"].get<std::string>();
+  EXPECT_NE(error.find("max_error_vs_elastic_closed_form_rel"), std::string::npos) << error;
+  EXPECT_NE(error.find("flow_rate_m3_per_s"), std::string::npos) << error;
+}
+
 TEST_F(Cli, ParameterReferenceMatchesTheCommittedOne) {
   const auto r = run_cli("params");
   ASSERT_EQ(r.exit_code, 0);
