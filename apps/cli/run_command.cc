@@ -1,8 +1,15 @@
 #include <deal.II/base/parameter_handler.h>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -109,14 +116,63 @@ bool parse_options(const Arguments& args, RunOptions& options) {
   return true;
 }
 
+/// An exclusive lock on an output folder for as long as this process runs: flock() on the
+/// folder itself, which --overwrite empties but keeps, so that the lock holds through it. The
+/// holder's process id is in DIR/.lock, for the message a second run gets.
+class OutputFolderLock {
+ public:
+  static constexpr const char* kFile = ".lock";
+
+  explicit OutputFolderLock(const fs::path& dir) {
+    fd_ = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd_ < 0)
+      throw CaseError("--output '" + dir.string() + "' cannot be opened: " + std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      std::ifstream in(dir / kFile);
+      std::string pid;
+      std::getline(in, pid);
+      ::close(fd_);
+      fd_ = -1;
+      throw CaseError("--output '" + dir.string() + "' is in use by another sandbridge run" +
+                      (pid.empty() ? std::string() : " (process " + pid + ")") +
+                      "; wait for it to end or choose another folder");
+    }
+    std::ofstream(dir / kFile) << ::getpid() << "\n";
+  }
+  ~OutputFolderLock() {
+    if (fd_ >= 0)
+      ::close(fd_);  // releases the lock; a stale .lock file is ignored by the next run
+  }
+  OutputFolderLock(const OutputFolderLock&) = delete;
+  OutputFolderLock& operator=(const OutputFolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+/// Whether a folder holds nothing but (possibly) the lock file of an earlier run.
+bool holds_nothing(const fs::path& dir) {
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().filename() != OutputFolderLock::kFile)
+      return false;
+  return true;
+}
+
 // A folder sandbridge may write into: new, empty, or (with --overwrite) an earlier run's output.
-// Never deletes a folder that does not look like one of ours.
-void prepare_output(const RunOptions& options) {
+// Never deletes a folder that does not look like one of ours, nor one another run is writing.
+// Returns the lock on it, held until the run ends.
+std::unique_ptr<OutputFolderLock> prepare_output(const RunOptions& options) {
   const fs::path dir = options.output;
-  if (!fs::exists(dir) || (fs::is_directory(dir) && fs::is_empty(dir)))
-    return;
-  if (!fs::is_directory(dir))
+  if (fs::exists(dir) && !fs::is_directory(dir))
     throw CaseError("--output '" + dir.string() + "' exists and is not a folder");
+  const bool existed = fs::exists(dir);
+  std::error_code error;
+  fs::create_directories(dir, error);
+  if (error)
+    throw CaseError("--output '" + dir.string() + "' cannot be created: " + error.message());
+  auto lock = std::make_unique<OutputFolderLock>(dir);
+  if (!existed || holds_nothing(dir))
+    return lock;
   if (!options.overwrite)
     throw CaseError("--output '" + dir.string() +
                     "' exists and is not empty; choose another folder or pass --overwrite");
@@ -125,7 +181,10 @@ void prepare_output(const RunOptions& options) {
   if (!ours)
     throw CaseError("--output '" + dir.string() +
                     "' holds files that are not a sandbridge run; refusing to overwrite them");
-  fs::remove_all(dir);
+  for (const auto& entry : fs::directory_iterator(dir))
+    if (entry.path().filename() != OutputFolderLock::kFile)
+      fs::remove_all(entry.path());
+  return lock;
 }
 
 // The first line where two texts differ, as "line N: 'a' against 'b'".
@@ -213,10 +272,15 @@ int run_command(const Arguments& args) {
   const bridge::Scene* scene = nullptr;
   fs::path resume_from;
   std::string resume_warning;
+  std::unique_ptr<OutputFolderLock> output_lock;
   const auto scenes = bridge::all_scenes();
   try {
-    if (!options.resume.empty())
+    if (!options.resume.empty()) {
+      // A live run's folder is refused before anything in it is read.
+      if (fs::is_directory(options.resume))
+        output_lock = std::make_unique<OutputFolderLock>(options.resume);
       resume_from = checkpoint_to_resume(options, resume_warning);
+    }
     reader.read_file(options.case_file);
     for (const auto& o : options.overrides)
       reader.set_override(o);
@@ -241,7 +305,7 @@ int run_command(const Arguments& args) {
     if (scene->check)
       scene->check(reader.handler());  // bad input fails before any work
     if (options.resume.empty())
-      prepare_output(options);
+      output_lock = prepare_output(options);
   } catch (const CaseError& e) {
     std::cerr << "sandbridge run: error: " << e.what() << "\n";
     return 2;

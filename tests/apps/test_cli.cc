@@ -6,6 +6,9 @@
 #include <sys/wait.h>
 #include "cli_runner.h"
 
+#include <unistd.h>
+
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -88,6 +91,50 @@ TEST_F(Cli, NonFiniteResultsFailTheRunAndAreNamed) {
   const std::string error = summary["error"].get<std::string>();
   EXPECT_NE(error.find("max_error_vs_elastic_closed_form_rel"), std::string::npos) << error;
   EXPECT_NE(error.find("flow_rate_m3_per_s"), std::string::npos) << error;
+}
+
+// Two runs into one folder: the second, even with --overwrite, is refused while the first holds
+// the folder, naming its process id, and the first run ends with its own files intact.
+TEST_F(Cli, ASecondRunIntoALiveRunsFolderIsRefused) {
+  const fs::path out = dir_ / "shared";
+  const std::string case_file =
+      std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/twc-risnes/twc-risnes-small.prm";
+  const pid_t first = sandbridge::testing::start_cli(
+      {"run", case_file, "--quiet", "--output", out.string(), "--set", "Sanding test/flow=false"});
+  ASSERT_GT(first, 0);
+  // The first run holds the folder once its lock file names it.
+  const auto t0 = std::chrono::steady_clock::now();
+  std::string holder;
+  while (holder.empty() && sandbridge::testing::seconds_since(t0) < 30.0) {
+    std::ifstream in(out / ".lock");
+    std::getline(in, holder);
+    if (holder.empty())
+      ::usleep(20000);
+  }
+  ASSERT_EQ(holder, std::to_string(first));
+  const auto second = run_cli("run " + case_file + " --quiet --overwrite --output " + out.string() +
+                              " --set 'Sanding test/flow=false'");
+  EXPECT_EQ(second.exit_code, 2);
+  EXPECT_NE(second.output.find("in use by another sandbridge run (process " + holder + ")"),
+            std::string::npos)
+      << second.output;
+  const auto resumed = run_cli("run --resume " + out.string() + " --quiet");
+  EXPECT_EQ(resumed.exit_code, 2);
+  EXPECT_NE(resumed.output.find("in use"), std::string::npos) << resumed.output;
+  int status = 0;
+  ASSERT_EQ(::waitpid(first, &status, 0), first);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  std::ifstream in(out / "summary.json");
+  ASSERT_TRUE(in.good());
+  EXPECT_EQ(nlohmann::json::parse(in)["status"], "completed");
+  EXPECT_TRUE(fs::exists(out / "log.txt"));
+  // Once it has ended, --overwrite may replace it.
+  EXPECT_EQ(
+      run_cli("run " + std::string(SANDBRIDGE_SOURCE_DIR) +
+              "/cases/fem-wellbore/fem-wellbore.prm --quiet --overwrite --output " + out.string())
+          .exit_code,
+      0);
 }
 
 TEST_F(Cli, ParameterReferenceMatchesTheCommittedOne) {
