@@ -6,6 +6,7 @@ add_library(sandbridge_bridge
   run/phase_timer.cc
   run/progress.cc
   run/run_context.cc
+  run/stop_request.cc
   input/dem_schema.cc
   input/input_checks.cc
   analytic/risnes.cc

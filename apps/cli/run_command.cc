@@ -18,6 +18,7 @@
 #include "apps/cli/commands.h"
 #include "bridge/run/checkpointer.h"
 #include "bridge/run/run_context.h"
+#include "bridge/run/stop_request.h"
 #include "bridge/scenes/scene.h"
 #include "dem/io/checkpoint_file.h"
 #include "git_revision.h"
@@ -207,12 +208,13 @@ std::string first_difference(const std::string& a, const std::string& b) {
 
 // The checkpoint an interrupted run continues from, after checking that the run can be
 // continued: parameters.prm present and unchanged, a checkpoint there, written by this version.
-/// Whether the summary.json of an output folder records a run that failed (which --resume may
-/// continue from its newest checkpoint).
+/// Whether the summary.json of an output folder records a run that failed or was stopped by a
+/// signal (which --resume may continue from its newest checkpoint).
 bool failed_run(const fs::path& summary) {
   std::ifstream in(summary);
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  return j.is_object() && j.value("status", "") == "failed";
+  return j.is_object() &&
+         (j.value("status", "") == "failed" || j.value("status", "") == "interrupted");
 }
 
 fs::path checkpoint_to_resume(const RunOptions& options, std::string& warning) {
@@ -354,6 +356,7 @@ int run_command(const Arguments& args) {
                 << e.what() << "\n";
     }
   };
+  bridge::install_stop_handlers();
   try {
     scene->run(reader.handler(), context);
     context.set_phase("checking the results");
@@ -363,6 +366,14 @@ int run_command(const Arguments& args) {
     std::cerr << "sandbridge run: error: " << options.case_file << ": " << e.what() << "\n";
     record_failure(e.what());
     return 2;
+  } catch (const bridge::StopRequested& e) {
+    std::cerr << "sandbridge run: " << e.what() << "\n";
+    try {
+      context.interrupt(info, e.what());
+    } catch (const std::exception& w) {
+      std::cerr << "sandbridge run: error: summary.json could not be written: " << w.what() << "\n";
+    }
+    return 128 + e.signal();
   } catch (const dem::CheckpointError& e) {
     context.log(std::string("error: ") + e.what());
     std::cerr << "sandbridge run: error: " << e.what() << "\n";

@@ -6,6 +6,7 @@
 #include <regex>
 
 #include "bridge/run/run_context.h"
+#include "bridge/run/stop_request.h"
 #include "dem/io/checkpoint_file.h"
 
 namespace sandbridge::bridge {
@@ -106,6 +107,15 @@ bool Checkpointer::due(long step) const {
 
 bool Checkpointer::maybe_write(long step, double time,
                                const std::vector<const dem::Checkpointable*>& sections) {
+  if (const int signal = stop_signal(); signal != 0) {
+    // A signal asked the run to stop: a final checkpoint here, where the sections are whole.
+    std::string file;
+    if (parameters_.enabled()) {
+      write(step, time, sections);
+      file = (context_.output_dir() / checkpoint_folder / checkpoint_file_name(step)).string();
+    }
+    throw StopRequested(signal, file);
+  }
   if (!due(step))
     return false;
   write(step, time, sections);
@@ -136,6 +146,7 @@ void Checkpointer::write(long step, double time,
   last_step_ = step;
   last_time_ = std::chrono::steady_clock::now();
   context_.log("checkpoint: step " + std::to_string(step) + " in " + file.string());
+  set_checkpointing(true);  // a stop now waits for the next checkpoint
 }
 
 }  // namespace sandbridge::bridge

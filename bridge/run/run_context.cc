@@ -184,6 +184,14 @@ void RunContext::fail(nlohmann::json run_info, const std::string& error) {
   write_summary(std::move(run_info));
 }
 
+void RunContext::interrupt(nlohmann::json run_info, const std::string& message) {
+  run_info["status"] = "interrupted";
+  run_info["error"] = message;
+  run_info["failed_in_phase"] = phase_;
+  log(message + " (in phase '" + phase_ + "')");
+  write_summary(std::move(run_info));
+}
+
 void RunContext::write_summary(nlohmann::json run_info) {
   const double wall = elapsed_seconds();
   run_info["results"] = results_;

@@ -93,6 +93,9 @@ class RunContext {
   /// the results and timings of the phases before it, so that a late failure loses nothing
   /// that was measured.
   void fail(nlohmann::json run_info, const std::string& error);
+  /// The same for a run stopped by a signal: "status": "interrupted"; it can be resumed from its
+  /// newest checkpoint.
+  void interrupt(nlohmann::json run_info, const std::string& message);
 
   double elapsed_seconds() const;
 

@@ -167,6 +167,57 @@ TEST_F(Resume, KilledRunResumesBitIdenticallyAndLosesAtMostOneInterval) {
   expect_rejected(run_cli("run --resume " + killed.string()), {"finished", "nothing to resume"});
 }
 
+// SIGTERM once the run checkpoints: a final checkpoint is written at the next point where the
+// run would checkpoint, the log and summary.json say so ("interrupted"), the exit code is
+// 128 + 15, and the run resumes from there to the end. Without checkpoints, SIGTERM stops the run
+// at once with a message.
+TEST_F(Resume, SigtermWritesAFinalCheckpointAndTheRunResumes) {
+  const fs::path stopped = dir_ / "stopped";
+  std::vector<std::string> argv = {"run"};
+  for (const auto& a : split_arguments(case_arguments() + " --output " + stopped.string()))
+    argv.push_back(a);
+  const pid_t pid = start_cli(argv);
+  ASSERT_GT(pid, 0);
+  const auto t0 = std::chrono::steady_clock::now();
+  while (sandbridge::bridge::newest_checkpoint(stopped).empty() && seconds_since(t0) < 60.0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_FALSE(sandbridge::bridge::newest_checkpoint(stopped).empty());
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  std::ifstream in(stopped / "summary.json");
+  ASSERT_TRUE(in.good());
+  const nlohmann::json summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["status"], "interrupted");
+  const std::string message = summary["error"].get<std::string>();
+  EXPECT_NE(message.find("stopped by SIGTERM; final checkpoint"), std::string::npos) << message;
+  const fs::path final_checkpoint = sandbridge::bridge::newest_checkpoint(stopped);
+  EXPECT_NE(message.find(final_checkpoint.filename().string()), std::string::npos) << message;
+
+  const Result resumed = run_cli("run --resume " + stopped.string() + " --quiet");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  std::ifstream done(stopped / "summary.json");
+  EXPECT_EQ(nlohmann::json::parse(done)["status"], "completed");
+
+  // No checkpoints: stopped at once, with a message.
+  const pid_t bare = start_cli({"run",
+                                std::string(SANDBRIDGE_SOURCE_DIR) +
+                                    "/cases/dem-box-consolidation/dem-box-consolidation.prm",
+                                "--quiet", "--output", (dir_ / "bare").string()});
+  // The handlers are installed right after the log is opened; the run lasts about 2 s.
+  const auto t1 = std::chrono::steady_clock::now();
+  while (!fs::exists(dir_ / "bare" / "log.txt.partial") && seconds_since(t1) < 30.0)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  ::kill(bare, SIGTERM);
+  ASSERT_EQ(::waitpid(bare, &status, 0), bare);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM);
+  EXPECT_FALSE(fs::exists(dir_ / "bare" / "summary.json"));
+}
+
 TEST_F(Resume, RefusedWithoutCheckpointWithChangedParametersOrAnotherVersion) {
   const fs::path run = dir_ / "run";
   const Result a = run_cli("run " + case_arguments() + " --output " + run.string() +
