@@ -208,7 +208,7 @@ void MaterialParameters::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("Young's modulus", "6e9", Double(0.),
                     "Drained Young's modulus of the rock skeleton. Units: Pa.");
   prm.declare_entry("Poisson's ratio", "0.2", Double(-1., 1.),
-                    "Drained Poisson's ratio of the rock skeleton, below 0.5. Units: 1.");
+                    "Drained Poisson's ratio of the rock skeleton, at most 0.49. Units: 1.");
   prm.declare_entry("Biot coefficient", "1", Double(0., 1.),
                     "Biot effective stress coefficient alpha. Units: 1.");
   prm.declare_entry("Biot modulus", "0", Double(0.),
@@ -255,8 +255,12 @@ void MaterialParameters::parse_parameters(const dealii::ParameterHandler& prm) {
 void MaterialParameters::check() const {
   require(youngs_modulus > 0.0, "FEM material/Young's modulus", to_string(youngs_modulus),
           "Young's modulus must be positive");
-  require(poisson_ratio > -1.0 && poisson_ratio < 0.5, "FEM material/Poisson's ratio",
-          to_string(poisson_ratio), "Poisson's ratio must lie in (-1, 0.5)");
+  // The skeleton's displacement formulation locks as nu -> 0.5: the wellbore's stresses are off
+  // the closed form by 0.7 % at nu = 0.45, 3.4 % at 0.49 and 34 % at 0.499 (fem-wellbore).
+  require(poisson_ratio > -1.0 && poisson_ratio <= kMaxDrainedPoissonRatio,
+          "FEM material/Poisson's ratio", to_string(poisson_ratio),
+          "Poisson's ratio must lie in (-1, 0.49]: the displacement formulation locks as it "
+          "approaches 0.5 (3.4 % error at 0.49, 34 % at 0.499)");
   require(biot_coefficient >= 0.0 && biot_coefficient <= 1.0, "FEM material/Biot coefficient",
           to_string(biot_coefficient), "the Biot coefficient must lie in [0, 1]");
   require(permeability > 0.0, "FEM material/Permeability", to_string(permeability),

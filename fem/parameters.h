@@ -14,6 +14,10 @@ class ParameterHandler;
 
 namespace sandbridge::fem {
 
+/// Largest drained Poisson's ratio accepted: the skeleton's displacement formulation locks as
+/// nu approaches 0.5 (fem/parameters.cc states the measured errors).
+inline constexpr double kMaxDrainedPoissonRatio = 0.49;
+
 /// Named boundary ids. The ids are fixed so that output and coupling code can rely on them.
 enum class BoundaryId : unsigned int {
   well = 0,        ///< inner radius of an annulus (the wellbore wall in a pure-FEM run)

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "bridge/input/input_checks.h"
+#include "fem/parameters.h"
 
 namespace sandbridge::bridge {
 
@@ -30,7 +31,7 @@ void WellboreParameters::declare_parameters(ParameterHandler& prm) {
   prm.declare_entry("Young modulus", "6e9", Double(0),
                     "Drained Young's modulus of the rock. Units: Pa.");
   prm.declare_entry("Poisson ratio", "0.2", Double(-1, 0.5),
-                    "Drained Poisson's ratio, strictly below 0.5. Units: 1.");
+                    "Drained Poisson's ratio, at most 0.49 (the FEM locks toward 0.5). Units: 1.");
   prm.declare_entry("Cohesion", "4.3e6", Double(0), "Mohr-Coulomb cohesion c. Units: Pa.");
   prm.declare_entry("Friction angle", "46.5", Double(0, 90),
                     "Mohr-Coulomb internal friction angle phi. Units: degrees.");
@@ -87,8 +88,10 @@ void WellboreParameters::parse_parameters(const ParameterHandler& const_prm) {
   rock.permeability_plastic = prm.get_double("Plastic zone permeability") * darcy;
   prm.leave_subsection();
   require_input(rock.young_modulus > 0, "Rock/Young modulus", rock.young_modulus, "E > 0");
-  require_input(rock.poisson_ratio < 0.5, "Rock/Poisson ratio", rock.poisson_ratio,
-                "-1 < nu < 0.5 (0.5 is incompressible, which a drained skeleton is not)");
+  require_input(rock.poisson_ratio <= fem::kMaxDrainedPoissonRatio, "Rock/Poisson ratio",
+                rock.poisson_ratio,
+                "-1 < nu <= 0.49 (the FEM's displacement formulation locks as nu approaches 0.5: "
+                "3.4 % error at 0.49, 34 % at 0.499)");
   require_input(rock.friction_angle > 0 && rock.friction_angle < 90, "Rock/Friction angle",
                 rock.friction_angle, "0 < phi < 90 degrees");
   require_input(rock.porosity > 0 && rock.porosity < 1, "Rock/Porosity", rock.porosity,

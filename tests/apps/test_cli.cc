@@ -219,7 +219,9 @@ TEST_F(Cli, PhysicallyImpossibleValuesAreRejectedBeforeAnyWork) {
        {"'Wellbore geometry/Inner radius' = '-0.01'", "[Double 0...MAX_DOUBLE"}},
       {"Wellbore geometry/Outer radius=0.005",
        {"'Wellbore geometry/Outer radius' = '0.005'", "larger than the inner radius"}},
-      {"Rock/Poisson ratio=0.5", {"'Rock/Poisson ratio' = '0.5'", "nu < 0.5"}},
+      {"Rock/Poisson ratio=0.5", {"'Rock/Poisson ratio' = '0.5'", "nu <= 0.49"}},
+      // Accepted before, and 124,266 % off the closed form: the displacement formulation locks.
+      {"Rock/Poisson ratio=0.4999999", {"'Rock/Poisson ratio' = '0.4999999'", "locks"}},
       {"Rock/Porosity=1", {"'Rock/Porosity' = '1'", "0 < porosity < 1"}},
       {"Fluid/Viscosity=0", {"'Fluid/Viscosity' = '0'", "mu > 0"}},
       {"Loading/Sigma H=30e6", {"'Loading/Sigma H' = '30000000'", "Sigma H >= Sigma h"}},
