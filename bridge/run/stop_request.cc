@@ -48,10 +48,6 @@ void set_checkpointing(bool on) {
   in_checkpointing_phase = on ? 1 : 0;
 }
 
-bool checkpointing() {
-  return in_checkpointing_phase != 0;
-}
-
 StopRequested::StopRequested(int signal, std::string checkpoint)
     : std::runtime_error(std::string("stopped by ") + signal_name(signal) +
                          (checkpoint.empty() ? std::string("; no checkpoint was written")

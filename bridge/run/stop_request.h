@@ -17,7 +17,6 @@ int stop_signal();
 /// Marks that the run has reached a phase that checkpoints (a checkpoint was written): a stop is
 /// then left to the next checkpoint, so that it writes a final one.
 void set_checkpointing(bool on);
-bool checkpointing();
 
 /// Thrown where a run stops for a signal; checkpoint is the file written, empty for none.
 class StopRequested : public std::runtime_error {

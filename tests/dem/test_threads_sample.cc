@@ -74,7 +74,7 @@ Sample drilled_sample() {
 }
 
 struct RunRecord {
-  std::vector<double> x, y, z, vx, vy, vz, wz, fx;
+  std::vector<double> x, y, z, vx, vy, vz, fx;
   std::vector<std::uint8_t> broken, removed;
   std::size_t produced = 0;
   double outer_radius = 0.0, outer_stress = 0.0;
@@ -97,7 +97,6 @@ RunRecord run(const Simulation& prepared, int threads, long steps) {
     r.vx.push_back(p.vx[i]);
     r.vy.push_back(p.vy[i]);
     r.vz.push_back(p.vz[i]);
-    r.wz.push_back(p.wz[i]);
     r.fx.push_back(p.fx[i]);
     r.removed.push_back(p.is_removed(i) ? 1 : 0);
   }
