@@ -25,6 +25,7 @@ add_library(sandbridge_bridge
   scenes/hybrid_scenes.cc
   coupling/fem_participant.cc
   coupling/dem_participant.cc
+  coupling/flow_participants.cc
   scenes/sdp_scenes.cc
   scenes/sdp_triaxial_scenes.cc
   verify/registry.cc

@@ -13,4 +13,9 @@ using InputError = dem::InputError;
 /// Throws InputError(parameter, value, allowed) unless ok.
 void require_input(bool ok, const std::string& parameter, double value, const std::string& allowed);
 
+/// Throws InputError unless `given` equals `expected` within 1e-9 (relative, at least 1e-9 m):
+/// a parameter that must repeat a value the scene derives elsewhere; `source` says from where.
+void require_matching(double given, double expected, const std::string& parameter,
+                      const std::string& source);
+
 }  // namespace sandbridge::bridge

@@ -1,7 +1,9 @@
 // The hybrid thick-walled cylinder: a bonded DEM slab near the well (R_w to R_b2) joined to a
 // plane-strain FEM far field (R_b1 to R_far) in an overlap band R_b1..R_b2, loaded by the in-situ
-// effective stress at R_far and drilled. Dry and mechanical: the flow across the band is not
-// coupled yet (Sanding test/flow must be false).
+// effective stress at R_far and drilled; with `Sanding test/flow`, then coupled to the steady
+// Darcy flow from the outer pore pressure P_0 at R_far to the well: the far field's Biot flow
+// from R_far to R_b1, the SPF flow grid of the DEM zone from R_b1 to the well (seepage forces on
+// the grains, permeability from porosity and produced sand), joined at R_b1 by pressure and flux.
 //
 // Method (docs/architecture.md, "The hybrid"): a surface handshake. The DEM grains of the band
 // are driven by the far field's displacement; the forces the free grains exert on them go to
@@ -12,18 +14,30 @@
 // sample, servo wall); 2. the band grains take over from the wall and the far field from the
 // band, the reference state (no displacement); 3. drilling and the load step that follows,
 // iterated to convergence; 4. profiles of sigma_r and sigma_theta through both models against
-// Risnes (1982) for the whole cylinder R_w..R_far.
+// Risnes (1982) for the whole cylinder R_w..R_far; 5. with flow, SPF iterations: the flow
+// through both models (flow_participants.h), the mechanical load step it makes, the blocks'
+// porosity and permeability, until they stop changing; the profiles again, against Risnes with
+// flow.
+//
+// Stresses: the DEM carries effective stress (the sample is loaded by Sigma H as an effective
+// stress, as the thesis's wall); the far field is a Biot continuum with alpha = 1 whose total
+// in-situ stress is Sigma H + P_0. Its interface carries the band forces (effective) and the
+// pore pressure of the near field pushing on it (total traction -p n), so that the total stress
+// is continuous across the band. Profiles and errors are in effective stress.
 
 #include <deal.II/base/parameter_handler.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <memory>
 
 #include "bridge/analytic/risnes.h"
 #include "bridge/coupling/coupling_scheme.h"
 #include "bridge/coupling/dem_participant.h"
 #include "bridge/coupling/fem_participant.h"
+#include "bridge/coupling/flow_participants.h"
 #include "bridge/input/dem_schema.h"
 #include "bridge/input/input_checks.h"
 #include "bridge/run/run_context.h"
@@ -34,6 +48,9 @@
 #include "bridge/scenes/wellbore_profile.h"
 #include "dem/io/particle_snapshot.h"
 #include "dem/production/sand_production.h"
+#include "dem/spf/cycle.h"
+#include "dem/spf/darcy_flow.h"
+#include "dem/spf/permeability.h"
 
 namespace sandbridge::bridge {
 
@@ -44,8 +61,22 @@ constexpr double kPi = 3.14159265358979323846;
 dem::ParameterSchema production_schema() {
   dem::ParameterSchema schema;
   dem::ProductionParameters::declare_parameters(schema);
+  spf::GridParameters::declare_parameters(schema);
+  spf::FlowParameters::declare_parameters(schema);
+  spf::PermeabilityParameters::declare_parameters(schema);
   return schema;
 }
+
+/// The near field's flow (Sanding test/flow = true).
+struct NearFlow {
+  spf::GridParameters grid;  ///< geometry follows the loaded sample and the band at run time
+  spf::FlowParameters flow;  ///< P_0 (also the far field's, at R_far), P_w, k_0, mu
+  spf::PermeabilityParameters permeability;
+  double pressure_tolerance = 1e-3;  ///< flow coupling, relative
+  double flux_tolerance = 1e-3;
+  unsigned int iterations = 5;  ///< SPF iterations: flow, load step, block update
+  double block_tolerance = 0.05;
+};
 
 /// The far field and the band between it and the DEM zone.
 struct FarField {
@@ -69,6 +100,7 @@ struct HybridScene {
   double displacement_tolerance = 0.01;
   double force_tolerance = 0.01;
   coupling::DemParticipantSettings dem;
+  NearFlow near_flow;
 };
 
 void declare_hybrid(dealii::ParameterHandler& prm) {
@@ -126,7 +158,36 @@ void declare_hybrid(dealii::ParameterHandler& prm) {
   prm.declare_entry("smallest relaxation factor", "0.05", Double(0.0, 1.0),
                     "Lower bound of Aitken's factor: below it the band force would stop following "
                     "a near field that still changes. Units: 1.");
+  prm.declare_entry("pressure tolerance", "0.001", Double(0.0, 1.0),
+                    "With flow: relative change of the interface pressure at convergence of the "
+                    "flow coupling. Units: 1.");
+  prm.declare_entry("flux tolerance", "0.001", Double(0.0, 1.0),
+                    "With flow: relative change of the interface flux at convergence of the flow "
+                    "coupling. Units: 1.");
+  prm.declare_entry("flow iterations", "5", Integer(1, 10000),
+                    "With flow: SPF iterations after drilling at most, each the flow through both "
+                    "models, the load step its pressures make and the update of the blocks' "
+                    "porosity and permeability.");
+  prm.declare_entry("block change tolerance", "0.05", Double(0.0, 1.0),
+                    "With flow: the SPF iterations end when no block's particle count, "
+                    "permeability or porosity changes by more than this between two of them "
+                    "(section 3.4.1). Units: 1.");
   prm.leave_subsection();
+}
+
+/// The flow grid spans the free grains, from the well to the band's inner edge R_b1, platen to
+/// platen: the case's nominal geometry must say so (the run then follows the loaded sample).
+void check_near_flow_grid(const spf::GridParameters& g, const dem::Vessel& vessel, double r_w,
+                          double band_width) {
+  const SampleFrame f = frame_of(vessel);
+  const std::string source = " (the sample's, from Packing, Sanding test and Overlap band)";
+  require_matching(g.inner_radius, r_w, "SPF/Flow grid/inner radius", source);
+  require_matching(g.outer_radius, f.outer_radius - band_width, "SPF/Flow grid/outer radius",
+                   source);
+  require_matching(g.bottom, f.bottom, "SPF/Flow grid/bottom", source);
+  require_matching(g.height, f.height, "SPF/Flow grid/height", source);
+  require_matching(g.centre_x, f.axis_x, "SPF/Flow grid/centre x", source);
+  require_matching(g.centre_y, f.axis_y, "SPF/Flow grid/centre y", source);
 }
 
 HybridScene read_hybrid(const dealii::ParameterHandler& const_prm) {
@@ -159,7 +220,17 @@ HybridScene read_hybrid(const dealii::ParameterHandler& const_prm) {
   s.dem.ramp_steps = prm.get_integer("ramp steps");
   s.dem.force_tolerance = prm.get_double("DEM unbalanced force tolerance");
   s.scheme.aitken_omega_min = prm.get_double("smallest relaxation factor");
+  s.near_flow.pressure_tolerance = prm.get_double("pressure tolerance");
+  s.near_flow.flux_tolerance = prm.get_double("flux tolerance");
+  s.near_flow.iterations = static_cast<unsigned int>(prm.get_integer("flow iterations"));
+  s.near_flow.block_tolerance = prm.get_double("block change tolerance");
   prm.leave_subsection();
+  {
+    const dem::ParameterValues values = values_of_schema(production_schema(), const_prm);
+    s.near_flow.grid.parse_parameters(values);
+    s.near_flow.flow.parse_parameters(values);
+    s.near_flow.permeability.parse_parameters(values);
+  }
 
   const dem::Vessel& vessel = s.material.packing.vessel;
   require_input(vessel.shape == dem::VesselShape::cylinder, "Packing/vessel", 0.0,
@@ -167,8 +238,6 @@ HybridScene read_hybrid(const dealii::ParameterHandler& const_prm) {
   const double r_dem = vessel.outer_radius, r_w = s.test.well_radius;
   const double mean_diameter =
       s.material.packing.sizes.smallest_radius() + s.material.packing.sizes.largest_radius();
-  require_input(!s.test.flow, "Sanding test/flow", 1.0,
-                "false: the flow across the overlap band is not coupled yet");
   require_input(s.test.profile_margin == 0.0, "Sanding test/profile margin", s.test.profile_margin,
                 "0: the DEM rings of a hybrid run span the hole to the band");
   require_input(s.test.sigma_h == s.test.sigma_H, "Sanding test/Sigma h", s.test.sigma_h,
@@ -189,12 +258,16 @@ HybridScene read_hybrid(const dealii::ParameterHandler& const_prm) {
       "more than twice the DEM zone's radius (" + dem::format_number(2.0 * r_dem) + " m)");
   require_input(s.production.well_radius == r_w, "Sand production/well radius",
                 s.production.well_radius, "Sanding test/well radius");
+  if (s.test.flow)
+    check_near_flow_grid(s.near_flow.grid, vessel, r_w, s.far.band_width);
   s.reference.inner_radius = r_w;
   s.reference.outer_radius = s.far.outer_radius;
   s.reference.height = vessel.height;
   s.reference.outer_effective_radial_stress = s.test.sigma_H;
-  s.reference.outer_pressure = s.reference.inner_pressure = 0.0;
-  s.reference.permeability_elastic = s.reference.permeability_plastic = 1e-12;
+  s.reference.outer_pressure = s.reference.inner_pressure = 0.0;  // dry; with flow: 5.
+  s.reference.permeability_elastic = s.reference.permeability_plastic =
+      s.near_flow.flow.permeability;
+  s.reference.viscosity = s.near_flow.flow.viscosity;
   s.scheme.check();
   return s;
 }
@@ -203,8 +276,15 @@ void check_hybrid(const dealii::ParameterHandler& prm) {
   read_hybrid(prm);
 }
 
-/// The far field: a full plane-strain annulus R_b1..R_far, traction-free at the interface (the
-/// band forces carry the near field's push), the in-situ stress at R_far, dry.
+/// Outer pore pressure P_0 of the run (Pa): 0 when dry.
+double outer_pore_pressure(const HybridScene& s) {
+  return s.test.flow ? s.near_flow.flow.outer_pressure : 0.0;
+}
+
+/// The far field: a full plane-strain annulus R_b1..R_far. At R_far the total in-situ stress
+/// (Sigma H + P_0) and the pore pressure P_0; at the interface the band forces carry the near
+/// field's effective push and the normal stress P_0 its fluid's, with the pressure P_0 held
+/// until the flow starts (the flux across the interface is then given point by point).
 fem::BiotParameters far_field_parameters(const HybridScene& s, double r_b1) {
   fem::BiotParameters b;
   b.mesh.geometry = fem::Geometry::annulus;
@@ -216,22 +296,28 @@ fem::BiotParameters far_field_parameters(const HybridScene& s, double r_b1) {
   b.mesh.geometric_radial_spacing = true;
   b.material.youngs_modulus = s.far.young_modulus;
   b.material.poisson_ratio = s.far.poisson_ratio;
+  b.material.biot_coefficient = 1.0;  // the DEM's effective stress is Terzaghi's
+  b.material.permeability = s.near_flow.flow.permeability;
+  b.material.viscosity = s.near_flow.flow.viscosity;
   b.solver.mode = fem::Mode::steady;
-  b.initial.sigma_H = b.initial.sigma_h = s.test.sigma_H;
-  b.initial.sigma_v = s.test.axial_stress;
-  b.initial.pore_pressure = 0.0;
+  const double p0 = outer_pore_pressure(s);
+  b.initial.sigma_H = b.initial.sigma_h = s.test.sigma_H + p0;
+  b.initial.sigma_v = s.test.axial_stress + p0;
+  b.initial.pore_pressure = p0;
   fem::MechanicalCondition outer;
   outer.boundary = fem::BoundaryId::outer;
   outer.type = fem::MechanicalType::in_situ;
   fem::MechanicalCondition interface;
   interface.boundary = fem::BoundaryId::interface;
-  interface.type = fem::MechanicalType::free;
+  interface.type = fem::MechanicalType::normal_stress;
+  interface.value = p0;
   b.boundary.mechanical = {outer, interface};
-  fem::HydraulicCondition dry_outer, dry_interface;
-  dry_outer.boundary = fem::BoundaryId::outer;
-  dry_outer.type = dry_interface.type = fem::HydraulicType::pressure;
-  dry_interface.boundary = fem::BoundaryId::interface;
-  b.boundary.hydraulic = {dry_outer, dry_interface};
+  fem::HydraulicCondition outer_pressure, interface_pressure;
+  outer_pressure.boundary = fem::BoundaryId::outer;
+  outer_pressure.type = interface_pressure.type = fem::HydraulicType::pressure;
+  interface_pressure.boundary = fem::BoundaryId::interface;
+  outer_pressure.value = interface_pressure.value = p0;
+  b.boundary.hydraulic = {outer_pressure, interface_pressure};
   b.boundary.pin_rigid_body_modes = true;  // tractions and band forces only
   b.check(2);
   return b;
@@ -258,8 +344,9 @@ Band select_band(const dem::Simulation& sim, const SampleFrame& f, double r_b1) 
   return band;
 }
 
-/// sigma_r and sigma_theta of the far field (Pa, compression positive), averaged over the
-/// directions of the circumferential cell boundaries, at radii from R_b1 to R_far.
+/// Effective sigma_r and sigma_theta of the far field (Pa, compression positive; total minus the
+/// pore pressure, alpha = 1) and the pore pressure, averaged over eight directions, at radii from
+/// R_b1 to R_far.
 Profile far_field_profile(const fem::BiotSolver<2>& solver, const SampleFrame& f, double r_b1,
                           double r_far, unsigned int n_points) {
   const int n_angles = 8;
@@ -276,19 +363,21 @@ Profile far_field_profile(const fem::BiotSolver<2>& solver, const SampleFrame& f
   const std::vector<fem::FieldSample> samples = solver.evaluate(points);
   Profile p;
   for (unsigned int k = 0; k < n_points; ++k) {
-    double sr = 0.0, st = 0.0;
+    double sr = 0.0, st = 0.0, pressure = 0.0;
     for (int a = 0; a < n_angles; ++a) {
       const double th = 2.0 * kPi * (a + 0.5) / n_angles;
       const double c = std::cos(th), s = std::sin(th);
-      const auto& S = samples[k * n_angles + a].total_stress;  // xx yy zz xy xz yz
-      sr += c * c * S[0] + 2.0 * c * s * S[3] + s * s * S[1];
-      st += s * s * S[0] - 2.0 * c * s * S[3] + c * c * S[1];
+      const fem::FieldSample& sample = samples[k * n_angles + a];
+      const auto& S = sample.total_stress;  // xx yy zz xy xz yz
+      sr += c * c * S[0] + 2.0 * c * s * S[3] + s * s * S[1] - sample.pressure;
+      st += s * s * S[0] - 2.0 * c * s * S[3] + c * c * S[1] - sample.pressure;
+      pressure += sample.pressure;
     }
     p.r.push_back(radii[k]);
     p.sigma_r.push_back(sr / n_angles);
     p.sigma_theta.push_back(st / n_angles);
     p.porosity.push_back(0.0);
-    p.pressure.push_back(0.0);
+    p.pressure.push_back(pressure / n_angles);
     p.pressure_gradient.push_back(0.0);
     p.particles.push_back(0);
   }
@@ -297,9 +386,30 @@ Profile far_field_profile(const fem::BiotSolver<2>& solver, const SampleFrame& f
 
 struct ZoneErrors {
   double mean = 0.0, max = 0.0;
+  std::size_t points = 0;  ///< where Risnes is elastic; none: no error to report
 };
 
-/// Relative sigma_theta error against Risnes at the profile's points where Risnes is elastic.
+/// The errors of both zones, null where a zone has no point that Risnes calls elastic (a plastic
+/// zone reaching beyond the DEM zone), never a 0 that reads as a perfect match.
+nlohmann::json to_json(const ZoneErrors& dem_zone, const ZoneErrors& far_zone) {
+  const auto value = [](const ZoneErrors& e, double v) {
+    return e.points > 0 ? nlohmann::json(v) : nlohmann::json(nullptr);
+  };
+  return {{"dem_zone_mean", value(dem_zone, dem_zone.mean)},
+          {"dem_zone_max", value(dem_zone, dem_zone.max)},
+          {"dem_zone_elastic_points", dem_zone.points},
+          {"far_field_mean", value(far_zone, far_zone.mean)},
+          {"far_field_max", value(far_zone, far_zone.max)},
+          {"far_field_elastic_points", far_zone.points}};
+}
+
+/// "4.2 %", or what stands in for it when no point is elastic.
+std::string percent_or_none(const ZoneErrors& e, double v) {
+  return e.points > 0 ? dem::format_number(100.0 * v) + " %" : "none (no point is elastic)";
+}
+
+/// Relative error of the effective sigma_theta against Risnes's (total minus pore pressure) at the
+/// profile's points where Risnes is elastic.
 ZoneErrors elastic_errors(const Profile& p, const RisnesSolution& risnes) {
   ZoneErrors e;
   std::size_t n = 0;
@@ -307,29 +417,34 @@ ZoneErrors elastic_errors(const Profile& p, const RisnesSolution& risnes) {
     const RisnesPoint a = risnes.at(p.r[k]);
     if (a.plastic)
       continue;
-    const double err = std::abs(p.sigma_theta[k] - a.sigma_theta) / std::abs(a.sigma_theta);
+    const double exact = a.sigma_theta - a.pressure;
+    const double err = std::abs(p.sigma_theta[k] - exact) / std::abs(exact);
     e.mean += err;
     e.max = std::max(e.max, err);
     ++n;
   }
   if (n > 0)
     e.mean /= static_cast<double>(n);
+  e.points = n;
   return e;
 }
 
-/// Equilibrium of half the cylinder through both models, a closed form for any material (dry):
-/// integral from R_w to R_far of sigma_theta dr = R_far sigma_r(R_far) (the open hole carries
-/// nothing). Midpoint sums over the DEM rings (R_w..R_b1) and the far field's points
-/// (R_b1..R_far); relative error. A band that loses or makes force shows here.
+/// Equilibrium of half the cylinder through both models in total stress, a closed form for any
+/// material: integral from R_w to R_far of (sigma'_theta + p) dr = R_far (sigma'_r + p)(R_far)
+/// - R_w p_w (the hole's fluid pushes on its wall; no seepage term in total stress). Midpoint
+/// sums over the DEM rings (R_w..R_b1) and the far field's points (R_b1..R_far); relative error.
+/// A band that loses or makes force shows here. Dry (effective stress alone): p = 0 in the
+/// profiles and loads.
 double hoop_force_balance_error(const Profile& dem_zone, const Profile& far_zone, double r_w,
-                                double r_b1, double r_far, double sigma_far) {
+                                double r_b1, double r_far, double total_sigma_far,
+                                double well_pressure = 0.0) {
   const auto integral = [](const Profile& p, double a, double b) {
     double sum = 0.0;
-    for (const double s : p.sigma_theta)
-      sum += s;
+    for (std::size_t k = 0; k < p.r.size(); ++k)
+      sum += p.sigma_theta[k] + p.pressure[k];
     return sum * (b - a) / static_cast<double>(p.r.size());
   };
-  const double exact = r_far * sigma_far;
+  const double exact = r_far * total_sigma_far - r_w * well_pressure;
   const double measured = integral(dem_zone, r_w, r_b1) + integral(far_zone, r_b1, r_far);
   return std::abs(measured - exact) / exact;
 }
@@ -341,46 +456,50 @@ nlohmann::json to_json(const coupling::WindowReport& r) {
   return j;
 }
 
-void write_profiles(RunContext& context, const Profile& dem_zone, const Profile& far_zone,
-                    const RisnesSolution& risnes, double r_b1, double r_b2) {
+/// Effective stresses and pore pressure through both models against Risnes's, as
+/// `<name>.csv` (with `<name>_dem.csv` and `<name>_fem.csv` per model) and a plot.
+void write_profiles(RunContext& context, const std::string& name, const std::string& title,
+                    const Profile& dem_zone, const Profile& far_zone, const RisnesSolution& risnes,
+                    double r_b1, double r_b2) {
   CsvTable table;
   table.columns = {"r [m]",
                    "sigma_r [Pa]",
                    "sigma_theta [Pa]",
+                   "pressure [Pa]",
                    "model [DEM 0 FEM 1]",
                    "sigma_r Risnes [Pa]",
-                   "sigma_theta Risnes [Pa]"};
+                   "sigma_theta Risnes [Pa]",
+                   "pressure Risnes [Pa]"};
   const auto add = [&](const Profile& p, double model) {
     for (std::size_t k = 0; k < p.r.size(); ++k) {
       const RisnesPoint a = risnes.at(p.r[k]);
-      table.rows.push_back(
-          {p.r[k], p.sigma_r[k], p.sigma_theta[k], model, a.sigma_r, a.sigma_theta});
+      table.rows.push_back({p.r[k], p.sigma_r[k], p.sigma_theta[k], p.pressure[k], model,
+                            a.sigma_r - a.pressure, a.sigma_theta - a.pressure, a.pressure});
     }
   };
   add(dem_zone, 0.0);
   add(far_zone, 1.0);
-  context.write_csv("profile_hybrid.csv", table);
+  context.write_csv(name + ".csv", table);
   CsvTable dem_table, fem_table;
   dem_table.columns = fem_table.columns = table.columns;
   for (const auto& row : table.rows)
-    (row[3] == 0.0 ? dem_table : fem_table).rows.push_back(row);
-  context.write_csv("profile_hybrid_dem.csv", dem_table);
-  context.write_csv("profile_hybrid_fem.csv", fem_table);
+    (row[4] == 0.0 ? dem_table : fem_table).rows.push_back(row);
+  context.write_csv(name + "_dem.csv", dem_table);
+  context.write_csv(name + "_fem.csv", fem_table);
   PlotSpec plot;
-  plot.title = "Hybrid: DEM near field, FEM far field, against Risnes";
+  plot.title = title;
   plot.xlabel = "r [mm]";
-  plot.ylabel = "stress [MPa]";
+  plot.ylabel = "effective stress [MPa]";
   plot.x_scale = 1e3;
   plot.y_scale = 1e-6;
-  plot.series = {
-      {"profile_hybrid_dem.csv", "r [m]", "sigma_theta [Pa]", "sigma_theta DEM", "s"},
-      {"profile_hybrid_dem.csv", "r [m]", "sigma_r [Pa]", "sigma_r DEM", "o"},
-      {"profile_hybrid_fem.csv", "r [m]", "sigma_theta [Pa]", "sigma_theta FEM", "x"},
-      {"profile_hybrid_fem.csv", "r [m]", "sigma_r [Pa]", "sigma_r FEM", "+"},
-      {"profile_hybrid.csv", "r [m]", "sigma_theta Risnes [Pa]", "sigma_theta Risnes", "--"},
-      {"profile_hybrid.csv", "r [m]", "sigma_r Risnes [Pa]", "sigma_r Risnes", "-"}};
+  plot.series = {{name + "_dem.csv", "r [m]", "sigma_theta [Pa]", "sigma_theta DEM", "s"},
+                 {name + "_dem.csv", "r [m]", "sigma_r [Pa]", "sigma_r DEM", "o"},
+                 {name + "_fem.csv", "r [m]", "sigma_theta [Pa]", "sigma_theta FEM", "x"},
+                 {name + "_fem.csv", "r [m]", "sigma_r [Pa]", "sigma_r FEM", "+"},
+                 {name + ".csv", "r [m]", "sigma_theta Risnes [Pa]", "sigma_theta Risnes", "--"},
+                 {name + ".csv", "r [m]", "sigma_r Risnes [Pa]", "sigma_r Risnes", "-"}};
   plot.vertical_lines = {r_b1, r_b2, risnes.plastic_radius()};
-  context.plot("profile_hybrid", plot);
+  context.plot(name, plot);
 }
 
 /// In-plane bulk modulus K = lambda + G of the DEM sample, measured in plane strain (platens
@@ -481,6 +600,183 @@ void set_outer_stress(coupling::FemParticipant& far, double total_stress) {
   far.solver().set_boundary_conditions(bc);
 }
 
+/// The near field's flow model, alive as long as the simulation steps (the cycle's seepage
+/// coupling is registered with it).
+struct NearFlowModel {
+  NearFlowModel(dem::Simulation& sim, const spf::GridParameters& grid, const NearFlow& p)
+      : flow(grid, p.flow), cycle(sim, flow, p.permeability, cycle_parameters(p)) {}
+  static spf::CycleParameters cycle_parameters(const NearFlow& p) {
+    spf::CycleParameters c;
+    c.steady_flow = true;
+    c.tolerance = p.block_tolerance;
+    c.max_iterations = static_cast<int>(p.iterations);
+    return c;
+  }
+  spf::DarcyFlow flow;
+  spf::SpfCycle cycle;
+};
+
+/// Steady radial flow through a uniform permeability from P_0 at R_far to P_w at R_w: the
+/// closed form both models solve while every block still has k_0.
+struct RadialFlow {
+  double r_w, r_far, p_w, p_0, mobility, height;
+  double pressure(double r) const {
+    return p_w + (p_0 - p_w) * std::log(r / r_w) / std::log(r_far / r_w);
+  }
+  /// Volume rate into the well (m^3/s).
+  double well_inflow() const {
+    return 2.0 * kPi * height * mobility * (p_0 - p_w) / std::log(r_far / r_w);
+  }
+};
+
+/// How well the coupled flow of the first SPF iteration meets the closed form (every block at
+/// k_0): the largest pressure error through both models as a fraction of P_0 - P_w, and the
+/// flux each model passes (into the well, across the interface) against the closed form.
+nlohmann::json flow_check(const RadialFlow& exact, const spf::DarcyFlow& flow,
+                          const coupling::FemParticipant& far, const Profile& far_zone) {
+  const double dp = std::abs(exact.p_0 - exact.p_w);
+  double near_error = 0.0, far_error = 0.0;
+  const spf::CylindricalGrid& grid = flow.grid();
+  const spf::GridParameters& g = grid.parameters();
+  for (std::size_t n = 0; n < grid.n_nodes(); ++n) {
+    const dem::Vec3 x = grid.node_position(n);
+    const double r = std::hypot(x.x - g.centre_x, x.y - g.centre_y);
+    near_error = std::max(near_error, std::abs(flow.pressure()[n] - exact.pressure(r)) / dp);
+  }
+  for (std::size_t k = 0; k < far_zone.r.size(); ++k)
+    far_error =
+        std::max(far_error, std::abs(far_zone.pressure[k] - exact.pressure(far_zone.r[k])) / dp);
+  const double q_exact = exact.well_inflow();
+  const double q_well = flow.boundary_fluxes().well;
+  const double q_interface = far.solver().boundary_flux(fem::BoundaryId::interface) * exact.height;
+  return {{"pressure_max_error_near_field", near_error},
+          {"pressure_max_error_far_field", far_error},
+          {"well_inflow_m3_per_s", q_well},
+          {"interface_flux_m3_per_s", q_interface},
+          {"closed_form_inflow_m3_per_s", q_exact},
+          {"well_inflow_relative_error", std::abs(q_well - q_exact) / q_exact},
+          {"interface_flux_relative_error", std::abs(q_interface - q_exact) / q_exact},
+          {"flux_continuity_relative_error", std::abs(q_well - q_interface) / q_exact}};
+}
+
+/// The flow coupling of one SPF iteration: far field and flow grid to a common interface
+/// pressure and flux.
+coupling::CouplingScheme make_flow_scheme(coupling::FarFieldFlow& far_flow,
+                                          coupling::NearFieldFlow& near_flow, const NearFlow& p,
+                                          const RadialFlow& exact, double r_b1) {
+  const double q_scale = exact.well_inflow() / (2.0 * kPi * r_b1 * exact.height);
+  const double p_scale = std::max({std::abs(exact.p_0), std::abs(exact.p_w), 1.0});
+  coupling::SchemeParameters scheme;
+  scheme.relaxation = coupling::Relaxation::aitken;
+  // The unrelaxed iteration multiplies a flux error by the conductance ratio of the near to the
+  // far field, ln(R_far/R_b1) / ln(R_b1/R_w); omega = ln(R_b1/R_w) / ln(R_far/R_w) removes it
+  // for a uniform permeability, Aitken's factor for the blocks as they are.
+  scheme.initial_omega = std::log(r_b1 / exact.r_w) / std::log(exact.r_far / exact.r_w);
+  scheme.max_iterations = 50;
+  return coupling::CouplingScheme(
+      far_flow, near_flow,
+      {{coupling::kInterfacePressure, coupling::Direction::first_to_second, false,
+        p.pressure_tolerance, p_scale},
+       {coupling::kInterfaceFlux, coupling::Direction::second_to_first, true, p.flux_tolerance,
+        q_scale}},
+      scheme);
+}
+
+/// 5. SPF iterations after the dry drilled state: the flow through both models (every block at
+/// k_0 in the first, checked against the closed form), the load step its pressures make (the
+/// seepage forces on the grains, the near field's fluid pushing on the far field), the update
+/// of the blocks' porosity and permeability; until the blocks stop changing. Then the profiles
+/// against Risnes with flow.
+nlohmann::json run_flow_iterations(
+    const HybridScene& scene, dem::Simulation& sim, const SampleFrame& frame, NearFlowModel& model,
+    coupling::FemParticipant& far,
+    const std::function<coupling::WindowReport(const std::string&)>& mechanical_window,
+    const dem::SandProduction& production, double r_b1, double r_b2, RunContext& context) {
+  const SandingTest& t = scene.test;
+  const spf::FlowParameters& fp = scene.near_flow.flow;
+  const RadialFlow exact{
+      t.well_radius,     scene.far.outer_radius,         fp.well_pressure,
+      fp.outer_pressure, fp.permeability / fp.viscosity, model.flow.grid().parameters().height};
+  context.set_phase("SPF initialisation (measurement spheres of the flow grid)");
+  model.cycle.initialise();
+  coupling::FarFieldFlow far_flow(far, coupling::interface_points(model.flow.grid()));
+  coupling::NearFieldFlow near_flow(model.flow);
+  coupling::CouplingScheme flow_scheme =
+      make_flow_scheme(far_flow, near_flow, scene.near_flow, exact, r_b1);
+  flow_scheme.initialize();
+
+  nlohmann::json iterations = nlohmann::json::array(), check;
+  bool converged = false;
+  for (unsigned int it = 1; it <= scene.near_flow.iterations && !converged; ++it) {
+    const std::string label = "flow iteration " + std::to_string(it);
+    context.set_phase(label + ": flow");
+    const coupling::WindowReport fr = flow_scheme.advance_window(1.0);
+    if (it == 1)
+      check = flow_check(exact, model.flow, far,
+                         far_field_profile(far.solver(), frame, r_b1, scene.far.outer_radius,
+                                           scene.far.profile_points));
+    const std::vector<double> p_interface = far_flow.field(coupling::kInterfacePressure);
+    far.solver().set_boundary_normal_stress_at_points(fem::BoundaryId::interface, far_flow.points(),
+                                                      p_interface);
+    const coupling::WindowReport mr = mechanical_window(label);
+    const spf::UpdateChange change = model.cycle.update_blocks(0.0);
+    converged = change.max() < scene.near_flow.block_tolerance;
+    context.log(label + ": flow coupling " + std::to_string(fr.iterations) + " iterations (" +
+                (fr.converged ? "converged" : "NOT converged") + "), well inflow " +
+                dem::format_number(model.flow.boundary_fluxes().well) +
+                " m^3/s; largest block change " + dem::format_number(change.max()) + " (" +
+                spf::UpdateChange::name(change.largest) + ", block " +
+                std::to_string(change.block) + "); produced sand " +
+                dem::format_number(production.cumulative_mass()) + " kg");
+    iterations.push_back(
+        {{"flow", to_json(fr)},
+         {"mechanics", to_json(mr)},
+         {"well_inflow_m3_per_s", model.flow.boundary_fluxes().well},
+         {"largest_block_change", change.max()},
+         {"largest_block_change_quantity", spf::UpdateChange::name(change.largest)},
+         {"produced_sand_kg", production.cumulative_mass()}});
+  }
+
+  context.set_phase("reports with flow");
+  const Profile dem_zone = measure_profile(sim, frame, r_b1, t, &model.flow);
+  const Profile far_zone = far_field_profile(far.solver(), frame, r_b1, scene.far.outer_radius,
+                                             scene.far.profile_points);
+  RisnesInput in = scene.reference;
+  in.outer_pressure = fp.outer_pressure;
+  in.inner_pressure = fp.well_pressure;
+  const RisnesSolution risnes(in);
+  write_profiles(context, "profile_hybrid_flow",
+                 "Hybrid with flow: effective stresses against Risnes", dem_zone, far_zone, risnes,
+                 r_b1, r_b2);
+  const ZoneErrors dem_err = elastic_errors(dem_zone, risnes);
+  const ZoneErrors far_err = elastic_errors(far_zone, risnes);
+  context.log(
+      "with flow: sigma'_theta against Risnes where it is elastic: DEM zone mean " +
+      percent_or_none(dem_err, dem_err.mean) + ", far field mean " +
+      percent_or_none(far_err, far_err.mean) + "; plastic radius DEM " +
+      dem::format_number(peak_radius(dem_zone)) + " m, Risnes " +
+      dem::format_number(risnes.plastic_radius()) +
+      " m; first iteration's flow against "
+      "the closed form: pressure within " +
+      dem::format_number(100.0 * std::max(check["pressure_max_error_near_field"].get<double>(),
+                                          check["pressure_max_error_far_field"].get<double>())) +
+      " % of P_0 - P_w, well inflow " +
+      dem::format_number(100.0 * check["well_inflow_relative_error"].get<double>()) +
+      " %, interface flux " +
+      dem::format_number(100.0 * check["interface_flux_relative_error"].get<double>()) + " %");
+  return {{"outer_pressure_Pa", fp.outer_pressure},
+          {"well_pressure_Pa", fp.well_pressure},
+          {"iterations", iterations},
+          {"converged", converged},
+          {"first_iteration_against_closed_form", check},
+          {"plastic_radius_dem_m", peak_radius(dem_zone)},
+          {"plastic_radius_risnes_m", risnes.plastic_radius()},
+          {"elastic_sigma_theta_error", to_json(dem_err, far_err)},
+          {"hoop_force_balance_relative_error",
+           hoop_force_balance_error(dem_zone, far_zone, t.well_radius, r_b1, scene.far.outer_radius,
+                                    t.sigma_H + fp.outer_pressure, fp.well_pressure)}};
+}
+
 void run_hybrid(const dealii::ParameterHandler& prm, RunContext& context) {
   const HybridScene scene = read_hybrid(prm);
   const SandingTest& t = scene.test;
@@ -579,7 +875,8 @@ void run_hybrid(const dealii::ParameterHandler& prm, RunContext& context) {
   const std::vector<double> force_reference = near.field(coupling::kBandForce);
   const double u_reference = mean_radial_displacement(far.solver(), frame, r_b1);
   const double delta_sigma = scene.far.probe_step * t.sigma_H;
-  set_outer_stress(far, t.sigma_H + delta_sigma);
+  const double p0 = outer_pore_pressure(scene);
+  set_outer_stress(far, t.sigma_H + delta_sigma + p0);
   run_window("patch test");
   const double u_patch = mean_radial_displacement(far.solver(), frame, r_b1) - u_reference;
   const auto [u_exact, sigma_interface] = two_material_disc(probe.in_plane_bulk, k_far, g_far, r_b1,
@@ -602,7 +899,7 @@ void run_hybrid(const dealii::ParameterHandler& prm, RunContext& context) {
               dem::format_number(mean_increment) + " N/m per sector, closed form " +
               dem::format_number(f_exact) + ", scatter " + dem::format_number(100.0 * ghost) +
               " %");
-  set_outer_stress(far, t.sigma_H);
+  set_outer_stress(far, t.sigma_H + p0);
   run_window("patch test unloaded");
 
   // 3. Drilling and the load step it makes.
@@ -612,22 +909,19 @@ void run_hybrid(const dealii::ParameterHandler& prm, RunContext& context) {
 
   // 4. Profiles through both models against Risnes for the whole cylinder.
   context.set_phase("reports");
-  const Profile dem_zone = measure_profile(sim, frame, r_b1, t, nullptr);
+  Profile dem_zone = measure_profile(sim, frame, r_b1, t, nullptr);
+  std::fill(dem_zone.pressure.begin(), dem_zone.pressure.end(), p0);  // uniform before flow
   const Profile far_zone = far_field_profile(far.solver(), frame, r_b1, scene.far.outer_radius,
                                              scene.far.profile_points);
   const RisnesSolution risnes(scene.reference);
-  write_profiles(context, dem_zone, far_zone, risnes, r_b1, r_b2);
+  write_profiles(context, "profile_hybrid", "Hybrid: DEM near field, FEM far field, against Risnes",
+                 dem_zone, far_zone, risnes, r_b1, r_b2);
   const ZoneErrors dem_err = elastic_errors(dem_zone, risnes);
   const ZoneErrors far_err = elastic_errors(far_zone, risnes);
-  context.write_text("far_field.vtu", far.solver().vtu());
-  dem::SnapshotSeries snapshots(context.output_dir() / "particles", "particles");
-  snapshots.write_particles(sim.particles(), sim.time());
 
   res["grains"] = sample.n_grains;
   res["bonds"] = sample.n_bonds;
   res["drilled_grains"] = drilled.n_removed;
-  res["produced_grains"] = production.cumulative_grains();
-  res["produced_sand_kg"] = production.cumulative_mass();
   res["band"] = {{"inner_radius_m", r_b1},
                  {"outer_radius_m", r_b2},
                  {"grains", band.ids.size()},
@@ -642,10 +936,7 @@ void run_hybrid(const dealii::ParameterHandler& prm, RunContext& context) {
                      {"dem_steps", near.total_steps()}};
   res["plastic_radius_dem_m"] = peak_radius(dem_zone);
   res["plastic_radius_risnes_m"] = risnes.plastic_radius();
-  res["elastic_sigma_theta_error"] = {{"dem_zone_mean", dem_err.mean},
-                                      {"dem_zone_max", dem_err.max},
-                                      {"far_field_mean", far_err.mean},
-                                      {"far_field_max", far_err.max}};
+  res["elastic_sigma_theta_error"] = to_json(dem_err, far_err);
   res["stiffness"] = {{"dem_in_plane_bulk_modulus_Pa", probe.in_plane_bulk},
                       {"far_field_in_plane_bulk_modulus_Pa", k_far},
                       {"relative_difference", mismatch},
@@ -659,13 +950,35 @@ void run_hybrid(const dealii::ParameterHandler& prm, RunContext& context) {
        std::abs(mean_increment - f_exact) / std::abs(f_exact)},
       {"band_force_sector_scatter", ghost}};
   res["hoop_force_balance_relative_error"] = hoop_force_balance_error(
-      dem_zone, far_zone, t.well_radius, r_b1, scene.far.outer_radius, t.sigma_H);
-  res["wall_seconds"] = seconds_since(t_start);
+      dem_zone, far_zone, t.well_radius, r_b1, scene.far.outer_radius, t.sigma_H + p0, p0);
   context.log("sigma_theta against Risnes where it is elastic: DEM zone mean " +
-              dem::format_number(100.0 * dem_err.mean) + " %, far field mean " +
-              dem::format_number(100.0 * far_err.mean) + " %; plastic radius DEM " +
+              percent_or_none(dem_err, dem_err.mean) + ", far field mean " +
+              percent_or_none(far_err, far_err.mean) + "; plastic radius DEM " +
               dem::format_number(peak_radius(dem_zone)) + " m, Risnes " +
               dem::format_number(risnes.plastic_radius()) + " m");
+
+  // 5. With flow: SPF iterations through both models.
+  std::unique_ptr<NearFlowModel> near_flow_model;
+  if (t.flow) {
+    spf::GridParameters grid = scene.near_flow.grid;
+    grid.inner_radius = t.well_radius;
+    grid.outer_radius = r_b1;
+    grid.bottom = sim.walls()[walls.bottom].point.z;
+    grid.height = height;
+    context.log("near-field flow grid: " + dem::format_number(grid.inner_radius) + " to " +
+                dem::format_number(grid.outer_radius) + " m, " + dem::format_number(grid.height) +
+                " m high (the loaded sample and its band)");
+    near_flow_model = std::make_unique<NearFlowModel>(sim, grid, scene.near_flow);
+    res["with_flow"] = run_flow_iterations(scene, sim, frame, *near_flow_model, far, run_window,
+                                           production, r_b1, r_b2, context);
+  }
+  res["produced_grains"] = production.cumulative_grains();
+  res["produced_sand_kg"] = production.cumulative_mass();
+  res["wall_seconds"] = seconds_since(t_start);
+
+  context.write_text("far_field.vtu", far.solver().vtu());
+  dem::SnapshotSeries snapshots(context.output_dir() / "particles", "particles");
+  snapshots.write_particles(sim.particles(), sim.time());
   context.log("far field for ParaView: " + (context.output_dir() / "far_field.vtu").string() +
               "; particles: " + snapshots.xdmf_path().string());
 }

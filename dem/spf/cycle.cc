@@ -82,36 +82,35 @@ void SpfCycle::initialise() {
   initialised_ = true;
 }
 
-IterationReport SpfCycle::iterate() {
+double SpfCycle::stage_length() const {
+  return static_cast<double>(p_.dem_steps) * sim_.time_step();
+}
+
+BoundaryFluxes SpfCycle::solve_flow(double stage) {
   if (!initialised_)
     initialise();
-  IterationReport r;
-  r.iteration = ++iteration_;
-  const double stage = static_cast<double>(p_.dem_steps) * sim_.time_step();
-
-  auto t0 = std::chrono::steady_clock::now();
   if (p_.steady_flow || !(stage > 0.0))
     flow_.solve_steady();
   else
     flow_.advance(stage);
-  r.fluxes = flow_.boundary_fluxes();
-  r.flow_seconds = seconds_since(t0);
+  return flow_.boundary_fluxes();
+}
 
-  t0 = std::chrono::steady_clock::now();
-  const double seepage_before = seepage_.seconds();
+void SpfCycle::run_dem_steps() {
   if (stepper_)
     stepper_(sim_, p_.dem_steps);  // the seepage coupling acts at every step
   else
     sim_.step(p_.dem_steps);
-  r.dem_seconds = seconds_since(t0);
-  r.seepage_seconds = seepage_.seconds() - seepage_before;
+}
 
-  t0 = std::chrono::steady_clock::now();
-  r.change = update_.update(sim_.particles());
+UpdateChange SpfCycle::update_blocks(double stage) {
+  if (!initialised_)
+    initialise();
+  const UpdateChange change = update_.update(sim_.particles());
   // Only a changed field is handed over, so that the flow keeps its factorisation otherwise.
-  if (r.change.permeability > 0.0)
+  if (change.permeability > 0.0)
     flow_.set_permeability(update_.permeability());
-  if (r.change.porosity > 0.0)
+  if (change.porosity > 0.0)
     flow_.set_porosity(update_.porosity());
   std::vector<double> rate(flow_.grid().n_blocks(), 0.0);
   if (stage > 0.0)
@@ -119,6 +118,28 @@ IterationReport SpfCycle::iterate() {
       rate[b] = (update_.porosity()[b] - previous_porosity_[b]) / stage;  // d(phi)/dt, Eq. 3.10
   flow_.set_porosity_rate(std::move(rate));
   previous_porosity_ = update_.porosity();
+  return change;
+}
+
+IterationReport SpfCycle::iterate() {
+  if (!initialised_)
+    initialise();
+  IterationReport r;
+  r.iteration = ++iteration_;
+  const double stage = stage_length();
+
+  auto t0 = std::chrono::steady_clock::now();
+  r.fluxes = solve_flow(stage);
+  r.flow_seconds = seconds_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  const double seepage_before = seepage_.seconds();
+  run_dem_steps();
+  r.dem_seconds = seconds_since(t0);
+  r.seepage_seconds = seepage_.seconds() - seepage_before;
+
+  t0 = std::chrono::steady_clock::now();
+  r.change = update_blocks(stage);
   r.update_seconds = seconds_since(t0);
   r.converged = r.change.max() < p_.tolerance;
   return r;

@@ -53,8 +53,21 @@ class SpfCycle : public dem::Checkpointable {
 
   /// Measures the blocks (phi_0, counts), gives the flow the measured porosity and k_0.
   void initialise();
-  /// One iteration: flow, seepage forces over N DEM steps, update.
+  /// One iteration: solve_flow(), run_dem_steps(), update_blocks(), as below.
   IterationReport iterate();
+
+  // The phases of an iteration, which a coupled scene (the near field of a hybrid run) composes
+  // with its own exchange between them. `stage` is the DEM time of the iteration (s); 0 solves
+  // the flow for its steady state and gives no porosity rate.
+  /// The flow solve: steady, or implicit Euler over `stage`; the boundary fluxes it gives.
+  BoundaryFluxes solve_flow(double stage);
+  /// N DEM steps (the stepper's, with the seepage forces of the last flow solve).
+  void run_dem_steps();
+  /// Porosity and permeability per block from the particles (Eq. 3.19-3.23), handed to the flow
+  /// where they changed, and d(phi)/dt over `stage` (Eq. 3.10's source); the relative changes.
+  UpdateChange update_blocks(double stage);
+  /// DEM time of one iteration of N steps (s).
+  double stage_length() const;
   /// Iterates until converged or max_iterations; returns every iteration's report.
   std::vector<IterationReport> run();
 

@@ -8,6 +8,11 @@
 //   equals R_far sigma_0, whatever the material; a band that loses or creates force fails it.
 // - The far field's sigma_theta against Risnes (1982) with the DEM material's calibrated c and
 //   phi (cases/castlegate) where Risnes is elastic: within 5 % on average.
+// - With flow (P_0 = 10 MPa at R_far, P_w = 0): the coupled steady flow of the first SPF
+//   iteration, every block still at k_0, against the closed form of radial flow through both
+//   models (pressure within 1 % of P_0 - P_w, well inflow and interface flux within 2 %, the
+//   flux one model passes the flux the other receives); half-cylinder equilibrium in total
+//   stress; the far field's sigma'_theta against Risnes with flow.
 // - Bad band input stops with exit 2 naming the parameter.
 #include <gtest/gtest.h>
 
@@ -26,6 +31,15 @@ namespace {
 
 std::string case_file() {
   return std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/hybrid-twc/hybrid-twc-small.prm";
+}
+
+std::string flow_case_file() {
+  return std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/hybrid-twc/hybrid-twc-flow-small.prm";
+}
+
+std::string at_40_mpa() {
+  return " --set 'Sanding test/Sigma H=40e6' --set 'Sanding test/Sigma h=40e6'"
+         " --set 'Sanding test/axial stress=40e6'";
 }
 
 fs::path scratch(const std::string& name) {
@@ -47,9 +61,7 @@ TEST(HybridTwc, ConvergesBalancesHalfTheCylinderAndFollowsRisnesOverSeeds) {
     const std::string s = std::to_string(seed);
     const auto result =
         run_cli("run " + case_file() + " --quiet --output " + dir.string() +
-                " --set 'Packing/seed=" + s + "' --set 'Bonding/seed=" + s +
-                "' --set 'Sanding test/Sigma H=40e6' --set 'Sanding test/Sigma h=40e6'"
-                " --set 'Sanding test/axial stress=40e6'");
+                " --set 'Packing/seed=" + s + "' --set 'Bonding/seed=" + s + "'" + at_40_mpa());
     ASSERT_EQ(result.exit_code, 0) << "seed " << seed << ": " << result.output;
     std::ifstream in(dir / "summary.json");
     const nlohmann::json r = nlohmann::json::parse(in)["results"];
@@ -76,6 +88,43 @@ TEST(HybridTwc, ConvergesBalancesHalfTheCylinderAndFollowsRisnesOverSeeds) {
   EXPECT_NEAR(plastic_radius_sum / n_seeds, risnes_radius, 0.15 * risnes_radius);
 }
 
+// Flow through both models at 40 MPa effective and P_0 = 10 MPa, over three samples.
+TEST(HybridTwc, FlowThroughBothModelsMeetsRadialFlowAndBalancesTotalStressOverSeeds) {
+  double far_error_sum = 0.0;
+  const int n_seeds = 3;
+  for (int seed = 1; seed <= n_seeds; ++seed) {
+    const fs::path dir = scratch("flow" + std::to_string(seed));
+    const std::string s = std::to_string(seed);
+    const auto result =
+        run_cli("run " + flow_case_file() + " --quiet --output " + dir.string() +
+                " --set 'Packing/seed=" + s + "' --set 'Bonding/seed=" + s + "'" + at_40_mpa());
+    ASSERT_EQ(result.exit_code, 0) << "seed " << seed << ": " << result.output;
+    std::ifstream in(dir / "summary.json");
+    const nlohmann::json r = nlohmann::json::parse(in)["results"];
+    const nlohmann::json& w = r["with_flow"];
+    ASSERT_FALSE(w["iterations"].empty());
+    for (const auto& it : w["iterations"]) {
+      EXPECT_TRUE(it["flow"]["converged"].get<bool>()) << "seed " << seed << ": " << it.dump();
+      EXPECT_TRUE(it["mechanics"]["converged"].get<bool>()) << "seed " << seed << ": " << it.dump();
+    }
+    // Both discretisations of ln r (geometric blocks, graded cells): measured 0.16 % and 0.24 %.
+    const nlohmann::json& c = w["first_iteration_against_closed_form"];
+    EXPECT_LT(c["pressure_max_error_near_field"].get<double>(), 0.01) << "seed " << seed;
+    EXPECT_LT(c["pressure_max_error_far_field"].get<double>(), 0.01) << "seed " << seed;
+    EXPECT_LT(c["well_inflow_relative_error"].get<double>(), 0.02) << "seed " << seed;
+    EXPECT_LT(c["interface_flux_relative_error"].get<double>(), 0.02) << "seed " << seed;
+    // What the grid passes the far field receives, to the flow coupling's tolerance (1e-3).
+    EXPECT_LT(c["flux_continuity_relative_error"].get<double>(), 2e-3) << "seed " << seed;
+    EXPECT_LT(w["hoop_force_balance_relative_error"].get<double>(), 0.02) << "seed " << seed;
+    far_error_sum += w["elastic_sigma_theta_error"]["far_field_mean"].get<double>();
+    EXPECT_TRUE(fs::exists(dir / "profile_hybrid_flow.csv"));
+    fs::remove_all(dir);
+  }
+  // Risnes takes one permeability; the blocks at the hole sand to 100 D. Seeds 1-5 measured
+  // 3.3-5.1 %, mean 4.3 %.
+  EXPECT_LT(far_error_sum / n_seeds, 0.05);
+}
+
 TEST(HybridTwc, ABandNarrowerThanTwoGrainsOrAFarFieldInsideTheDemZoneIsRefused) {
   const fs::path dir = scratch("bad");
   const auto narrow = run_cli("run " + case_file() + " --quiet --output " + dir.string() +
@@ -86,6 +135,12 @@ TEST(HybridTwc, ABandNarrowerThanTwoGrainsOrAFarFieldInsideTheDemZoneIsRefused) 
                              " --set 'Far field/outer radius=0.03'");
   EXPECT_EQ(small.exit_code, 2);
   EXPECT_NE(small.output.find("Far field/outer radius"), std::string::npos) << small.output;
+  // The flow grid must end where the band begins (R_b1 = 20 - 4 mm).
+  const auto grid = run_cli("run " + flow_case_file() + " --quiet --output " + dir.string() +
+                            " --set 'SPF/Flow grid/outer radius=0.02'");
+  EXPECT_EQ(grid.exit_code, 2);
+  EXPECT_NE(grid.output.find("SPF/Flow grid/outer radius"), std::string::npos) << grid.output;
+  EXPECT_NE(grid.output.find("0.016"), std::string::npos) << grid.output;
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
   fs::remove_all(dir);
 }
