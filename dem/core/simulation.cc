@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -440,34 +441,88 @@ void Simulation::ensure_buffers() {
       w.assign(n, Vec3{});
 }
 
+namespace {
+
+/// Normal and tangential stiffness (N/m) of a contact for the time step.
+struct ContactStiffness {
+  double normal = 0.0, tangential = 0.0;
+};
+
+/// Hertz-Mindlin stiffnesses at overlap d, from the law's own coefficients
+/// (hertz_mindlin_coefficients): the normal tangent stiffness dF/dd = 2 E* sqrt(R* d) (the
+/// derivative of F = 4/3 E* sqrt(R*) d^(3/2), which is what a small oscillation about the current
+/// overlap sees) and the Mindlin tangential stiffness 8 G* sqrt(R* d). Zero when not in overlap.
+ContactStiffness hertz_mindlin_stiffness(double e_star, double g_star, double r_star,
+                                         double overlap) {
+  if (!(overlap > 0.0))
+    return {};
+  const ContactCoefficients c =
+      hertz_mindlin_coefficients(e_star, g_star, r_star, overlap, 0.0, 0.0, 0.0);
+  return {1.5 * c.kn, c.ks};
+}
+
+/// Rayleigh time step of a Hertz-Mindlin sphere, pi R sqrt(rho / G) / (0.1631 nu + 0.8766): the
+/// time a Rayleigh wave takes to cross it.
+double rayleigh_time_step(double radius, double mass, double shear_modulus, double nu) {
+  const double rho = mass / (4.0 / 3.0 * M_PI * radius * radius * radius);
+  return M_PI * radius * std::sqrt(rho / shear_modulus) / (0.1631 * nu + 0.8766);
+}
+
+}  // namespace
+
 double Simulation::critical_time_step() const {
   // Sum of the stiffnesses acting on each particle (contacts in overlap or just touching, walls,
-  // bonds; the larger of kn and ks per contact), or its own stiffness when it touches nothing.
-  // Touching pairs count: a lattice of touching spheres loads them at its first step, and the
-  // time step is only revised when the neighbour list is rebuilt.
+  // bonds; the larger of kn and ks per contact), or, under the linear law, its own stiffness
+  // when it touches nothing. Touching pairs count: a lattice of touching spheres loads them at
+  // its first step, and the time step is only revised when the neighbour list is rebuilt.
   // dt = min sqrt(m / k_sum) (thesis Eq. 3.21, as PFC). The tangential mode of a sphere has
   // omega^2 <= 3.5 ks/m, stable for dt < 1.07 sqrt(m / ks), so it adds no tighter bound; bond
   // bending adds sqrt(I / (kn_bar I_bond)) and rolling resistance sqrt(I / k_r) with the
   // rolling stiffnesses k_r of the particle's contacts summed as the bending ones.
+  //
+  // Why every law sums its contacts, walls included: the central-difference update of a mass
+  // on springs, x_{n+1} - 2 x_n + x_{n-1} = -(k_sum / m) dt^2 x_n, is stable only for
+  // omega dt <= 2 with omega^2 = k_sum / m, and a wall presses on a grain as one more spring in
+  // that sum (linear: k_w in series with the grain's, Eq. 4.9; Hertz-Mindlin: a Hertz contact
+  // with R* = R and the wall's E). Under Hertz-Mindlin the stiffness is the tangent one at the
+  // current overlap, k_n = dF/dd = 2 E* sqrt(R* d) (with F = 4/3 E* sqrt(R*) d^(3/2)), and
+  // k_s = 8 G* sqrt(R* d). The Rayleigh time step pi R sqrt(rho / G) / (0.1631 nu + 0.8766)
+  // bounds stiff grains at small overlaps only: k_n grows with sqrt(d), and soft grains under
+  // confinement overlap so far that sqrt(m / k_sum) is the smaller one (E = 1e8 Pa,
+  // R = 0.45 mm at 0.2 MPa: d ~ 6 % of R, k_n ~ 8.5e3 N/m, sqrt(m / k_sum) ~ 4.5 us against a
+  // Rayleigh step of 12.5 us). Both bounds are taken, the smaller wins.
   const ParticleSystem& p = particles_;
   const std::size_t n = p.size();
   std::vector<double> k_sum(n, 0.0), k_rotation(n, 0.0);
   const bool linear = contact_.law == ContactLaw::linear;
   const bool rolling = contact_.rolling_resistance;
   const double mu_r = contact_.rolling_friction;
-  if (linear && neighbors_.built_for(n)) {
+  const double e_young = contact_.young_modulus, nu = contact_.poisson_ratio;
+  const double e_star = linear ? 0.0 : hertz_effective_modulus(e_young, nu, e_young, nu);
+  const double g_star = linear ? 0.0 : hertz_effective_shear_modulus(e_young, nu, e_young, nu);
+  if (neighbors_.built_for(n)) {
     neighbors_.for_each_pair([&](std::uint32_t i, std::uint32_t j, std::uint8_t s, const Vec3&) {
       const Vec3 d = p.position(j) + domain_.shift_vector(s) - p.position(i);
-      if (norm2(d) > (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]))
+      const double reach = p.radius[i] + p.radius[j];
+      const double distance2 = norm2(d);
+      if (distance2 > reach * reach)
         return;
-      const double kn = series_stiffness(p.stiffness[i], p.stiffness[j]);
+      ContactStiffness c;
+      if (linear) {
+        c.normal = series_stiffness(p.stiffness[i], p.stiffness[j]);
+        c.tangential = contact_.shear_normal_ratio * c.normal;
+      } else {
+        c = hertz_mindlin_stiffness(e_star, g_star, p.radius[i] * p.radius[j] / reach,
+                                    reach - std::sqrt(distance2));
+      }
       // The extension stiffens the normal spring only (water elements, Eq. 5.4).
       const double k_extra = contact_extension_ ? contact_extension_->pair_stiffness(i, j) : 0.0;
-      const double k = std::max(contact_.shear_normal_ratio * kn, kn + k_extra);
+      const double k = std::max(c.tangential, c.normal + k_extra);
       k_sum[i] += k;
       k_sum[j] += k;
       if (rolling) {
-        const double k_r = rolling_stiffness(kn, mu_r, rolling_radius(p.radius[i], p.radius[j]));
+        const double k_r =
+            rolling_stiffness(c.normal, mu_r, rolling_radius(p.radius[i], p.radius[j]));
         k_rotation[i] += k_r;
         k_rotation[j] += k_r;
       }
@@ -482,36 +537,46 @@ double Simulation::critical_time_step() const {
       k_rotation[m] += pr.normal_stiffness * pr.inertia();
     }
   }
+  // Hertz-Mindlin moduli of each wall's contacts, as compute_wall_forces takes them.
+  std::vector<double> wall_e_star(walls_.size(), 0.0), wall_g_star(walls_.size(), 0.0);
+  if (!linear)
+    for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
+      const Wall& w = walls_[wi];
+      wall_e_star[wi] = hertz_effective_modulus(e_young, nu, w.young_modulus, w.poisson_ratio);
+      wall_g_star[wi] =
+          hertz_effective_shear_modulus(e_young, nu, w.young_modulus, w.poisson_ratio);
+    }
   double dt = 1.0e300;
-  const double g = contact_.young_modulus / (2.0 * (1.0 + contact_.poisson_ratio));
-  const double nu = contact_.poisson_ratio;
+  const double g = e_young / (2.0 * (1.0 + nu));
   for (std::size_t i = 0; i < n; ++i) {
     if (p.is_removed(i))
       continue;
     double k = k_sum[i];
-    if (linear) {
-      for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
-        const Wall& w = walls_[wi];
-        const WallContactGeometry geo = w.contact(p.position(i), p.radius[i]);
-        if (geo.overlap >= 0.0) {
-          const double kw = series_stiffness(p.stiffness[i], w.stiffness);
-          const double k_extra =
-              contact_extension_ ? contact_extension_->wall_stiffness(wi, i) : 0.0;
-          k += std::max(w.shear_normal_ratio * kw, kw + k_extra);
-          if (rolling)
-            k_rotation[i] += rolling_stiffness(kw, mu_r, rolling_radius(p.radius[i], 0.0));
-        }
+    for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
+      const Wall& w = walls_[wi];
+      const WallContactGeometry geo = w.contact(p.position(i), p.radius[i]);
+      if (!(geo.overlap >= 0.0))
+        continue;
+      ContactStiffness c;
+      if (linear) {
+        c.normal = series_stiffness(p.stiffness[i], w.stiffness);
+        c.tangential = w.shear_normal_ratio * c.normal;
+      } else {
+        c = hertz_mindlin_stiffness(wall_e_star[wi], wall_g_star[wi], p.radius[i], geo.overlap);
       }
-      k = std::max(k, p.stiffness[i]);
+      const double k_extra = contact_extension_ ? contact_extension_->wall_stiffness(wi, i) : 0.0;
+      k += std::max(c.tangential, c.normal + k_extra);
+      if (rolling)
+        k_rotation[i] += rolling_stiffness(c.normal, mu_r, rolling_radius(p.radius[i], 0.0));
     }
+    if (linear)
+      k = std::max(k, p.stiffness[i]);
     if (k > 0.0)
       dt = std::min(dt, std::sqrt(p.mass[i] / k));
     if (k_rotation[i] > 0.0)
       dt = std::min(dt, std::sqrt(1.0 / (p.inv_inertia[i] * k_rotation[i])));
-    if (!linear) {
-      const double rho = p.mass[i] / (4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3));
-      dt = std::min(dt, M_PI * p.radius[i] * std::sqrt(rho / g) / (0.1631 * nu + 0.8766));
-    }
+    if (!linear)
+      dt = std::min(dt, rayleigh_time_step(p.radius[i], p.mass[i], g, nu));
   }
   return dt;
 }
@@ -523,6 +588,7 @@ void Simulation::setup() {
   neighbors_.build(particles_, domain_);
   max_displacement2_ = -1.0;
   const double dt_crit = critical_time_step();
+  critical_dt_ = dt_crit;
   if (integration_.time_step > 0.0) {
     if (integration_.time_step > dt_crit)
       throw InputError("Integration/time step", dem::format_number(integration_.time_step),
@@ -543,9 +609,66 @@ void Simulation::step(long n) {
     find_contacts();
     compute_forces();
     integrate();
+    if (n_steps_ % kMotionCheckInterval == 0)
+      check_motion_is_bounded();
   }
   if (step_observer_)
     step_observer_(n_steps_);
+}
+
+void Simulation::check_motion_is_bounded() const {
+  const ParticleSystem& p = particles_;
+  const double limit2 = kMaxStepFraction * kMaxStepFraction;
+  const double dt2 = dt_ * dt_;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.is_removed(i))
+      continue;
+    const double v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i] + p.vz[i] * p.vz[i];
+    const double w2 = p.wx[i] * p.wx[i] + p.wy[i] * p.wy[i] + p.wz[i] * p.wz[i];
+    // One sum holds every operand: a NaN or an infinity in any of them makes it non-finite.
+    if (!std::isfinite(p.x[i] + p.y[i] + p.z[i] + v2 + w2))
+      throw UnstableMotionError(unstable_motion_message(i, false, 0.0));
+    if (p.is_fixed(i))
+      continue;  // prescribed motion: a constraint may move a particle by any amount
+    const double r = p.radius[i];
+    // Displacement of the centre, v dt, and of the surface by the spin, |w| R dt, over R.
+    const double step2 = dt2 * std::max(v2, w2 * r * r) / (r * r);
+    if (step2 > limit2)
+      throw UnstableMotionError(unstable_motion_message(i, true, std::sqrt(step2)));
+  }
+}
+
+std::string Simulation::unstable_motion_message(std::size_t i, bool finite,
+                                                double step_fraction) const {
+  const ParticleSystem& p = particles_;
+  const auto num = [](double v) { return dem::format_number(v); };
+  std::string what = "DEM integration unstable at step " + std::to_string(n_steps_) +
+                     " (t = " + num(time_) + " s): particle " + std::to_string(i) + " (id " +
+                     std::to_string(p.id[i]) + ", radius " + num(p.radius[i]) + " m) ";
+  if (!finite)
+    what += "has a position, velocity or spin that is not finite.";
+  else
+    what += "moves " + num(step_fraction) + " of its radius in one time step (velocity " +
+            num(norm(p.velocity(i))) + " m/s, spin " + num(norm(p.spin(i))) +
+            " rad/s), beyond the " + num(kMaxStepFraction) +
+            " a stable explicit integration allows.";
+  what += " Time step " + num(dt_) + " s";
+  if (critical_dt_ > 0.0)
+    what += ", " + num(dt_ / critical_dt_) + " times the critical time step " + num(critical_dt_) +
+            " s (sqrt(m / k_sum), thesis Eq. 3.21) at the last neighbour-list " + "rebuild";
+  what +=
+      ". Likely causes: a time step beyond the critical one (lower Integration/time step, or "
+      "Integration/safety factor when the time step is automatic), a stiffness the time "
+      "step does not follow (";
+  what += contact_.law == ContactLaw::linear ? "Contact/contact modulus" : "Contact/young modulus";
+  what +=
+      ", the walls' stiffness, bonds or a contact extension changed after the time step "
+      "was fixed), or strong viscous damping (Contact/restitution " +
+      num(contact_.restitution) +
+      ": dashpots shorten the stable step by sqrt(1 + zeta^2) - zeta); local damping "
+      "(Integration/local damping " +
+      num(integration_.local_damping) + ") does not make an unstable time step stable.";
+  return what;
 }
 
 void Simulation::reorder_spatially() {
@@ -644,8 +767,7 @@ void Simulation::find_contacts() {
     reorder_spatially();  // rebuilds the list
     ensure_buffers();
     max_displacement2_ = 0.0;
-    if (integration_.time_step <= 0.0)
-      dt_ = integration_.safety_factor * critical_time_step();
+    revise_time_step();
   } else {
     rebuild_neighbor_list();
   }
@@ -655,9 +777,15 @@ void Simulation::rebuild_neighbor_list() {
   neighbors_.build(particles_, domain_);
   ensure_buffers();
   max_displacement2_ = 0.0;
-  // An automatic time step follows the stiffness as contacts form and break.
+  revise_time_step();
+}
+
+void Simulation::revise_time_step() {
+  critical_dt_ = critical_time_step();
+  // An automatic time step follows the stiffness as contacts form and break; a given one is
+  // kept, and the blow-up watch reports it against critical_dt_ when it has become too long.
   if (integration_.time_step <= 0.0)
-    dt_ = integration_.safety_factor * critical_time_step();
+    dt_ = integration_.safety_factor * critical_dt_;
 }
 
 void Simulation::remove_particle(std::size_t i) {
@@ -1491,6 +1619,7 @@ std::size_t Simulation::bond_contacts(const BondParameters& bp, std::uint64_t se
   });
   // Bond stiffness lowers the critical time step.
   const double dt_crit = critical_time_step();
+  critical_dt_ = dt_crit;
   if (dt_ > dt_crit) {
     if (integration_.time_step > 0.0)
       throw InputError(
@@ -1612,14 +1741,20 @@ double Simulation::unbalanced_force_ratio() const {
     ++n_c;
   });
   const ParticleSystem& p = particles_;
-  double res_sum = 0.0;
+  double res_sum = 0.0, position_sum = 0.0;
   std::size_t n_p = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p.is_removed(i) || p.is_fixed(i))
       continue;
     res_sum += norm(p.force(i));
+    // Positions and velocities too: a NaN position makes no force, as it makes no contact.
+    position_sum += p.x[i] + p.y[i] + p.z[i] + p.vx[i] + p.vy[i] + p.vz[i];
     ++n_p;
   }
+  // A state that is not finite has no contacts left in overlap (every test on NaN fails): its
+  // ratio is NaN, which no tolerance accepts, not the 0 of a sample without contacts.
+  if (!std::isfinite(res_sum) || !std::isfinite(contact_sum) || !std::isfinite(position_sum))
+    return std::numeric_limits<double>::quiet_NaN();
   if (n_c == 0 || n_p == 0)
     return 0.0;
   return (res_sum / static_cast<double>(n_p)) / (contact_sum / static_cast<double>(n_c));

@@ -19,6 +19,8 @@
 #include <functional>
 #include <memory>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "dem/contact/contact_law.h"
@@ -114,6 +116,16 @@ struct EnergyBudget {
   double balance_error() const;
 };
 
+/// A run whose motion is no longer one an explicit integration of the contact forces can give:
+/// a position, velocity or spin that is not finite, or a grain that moves more than
+/// Simulation::kMaxStepFraction of its radius in one step. Thrown by Simulation::step() (the
+/// check of check_motion_is_bounded()); the message names the particle, the time step against
+/// the critical one and the parameters to change.
+class UnstableMotionError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 struct ContactStatistics {
   std::size_t n_contacts = 0;  ///< particle-particle contacts in overlap
   std::size_t n_wall_contacts = 0;
@@ -197,6 +209,27 @@ class Simulation : public Checkpointable {
   /// Hertz-Mindlin the Rayleigh time step. The automatic time step is recomputed at every
   /// neighbour-list rebuild.
   double critical_time_step() const;
+  /// The critical time step when the time step was last fixed (setup, a neighbour-list rebuild
+  /// under the automatic time step, bonding); 0 before setup() and after a restore.
+  double critical_time_step_when_fixed() const { return critical_dt_; }
+
+  /// Blow-up watch. A stable explicit integration moves a grain in one step by v dt <=
+  /// v sqrt(m / k), which is the overlap an impact at speed v makes (1/2 m v^2 = 1/2 k d^2): a
+  /// few per cent of a radius at any speed granular loading gives (the ratio v dt / R does not
+  /// depend on R: v sqrt(pi rho / (3 E_c)) under the linear law, 0.05 for sand at 10 m/s and
+  /// E_c = 5e8 Pa). A grain moving half its radius in one step (the surface of a spinning one
+  /// included) jumps through its contacts and beyond the neighbour skin: the integration has
+  /// left its stability limit, and the overlaps it makes grow without bound until the state is
+  /// infinite or NaN.
+  static constexpr double kMaxStepFraction = 0.5;
+  /// Steps between two checks in step(): cheap (one pass over the particles every ten steps)
+  /// and early enough that the state is still finite when an instability is caught.
+  static constexpr long kMotionCheckInterval = 10;
+  /// Throws UnstableMotionError when a particle's position, velocity or spin is not finite, or
+  /// a free particle moves (or its surface turns) more than kMaxStepFraction of its radius in a
+  /// time step. Removed particles are not checked, prescribed (flag_fixed) ones for finiteness
+  /// only.
+  void check_motion_is_bounded() const;
   /// Builds the neighbour list and fixes the time step; throws InputError when the user's time
   /// step exceeds the critical one. Call after adding particles and walls, before step().
   void setup();
@@ -270,7 +303,8 @@ class Simulation : public Checkpointable {
   std::size_t bond_contacts(const BondParameters& parameters, std::uint64_t seed);
 
   ContactStatistics statistics() const;
-  /// Mean resultant force over mean contact force (1), PFC's unbalanced-force ratio.
+  /// Mean resultant force over mean contact force (1), PFC's unbalanced-force ratio; 0 without
+  /// contacts, NaN when a force is not finite (a failed run, never a converged one).
   double unbalanced_force_ratio() const;
 
   /// The whole engine state in section "dem": parameters, particles, neighbour list with the
@@ -326,6 +360,10 @@ class Simulation : public Checkpointable {
   /// The neighbour list built anew from the current positions, the force buffers sized to it
   /// and the automatic time step recomputed from the new contacts.
   void rebuild_neighbor_list();
+  /// critical_dt_ from the current contacts, and the automatic time step from it.
+  void revise_time_step();
+  /// The message of UnstableMotionError for particle i.
+  std::string unstable_motion_message(std::size_t i, bool finite, double step_fraction) const;
 
   ParticleSystem particles_;
   Domain domain_;
@@ -343,6 +381,7 @@ class Simulation : public Checkpointable {
 
   int n_threads_ = 1;
   double dt_ = 0.0;
+  double critical_dt_ = 0.0;  // critical_time_step() when dt_ was last fixed
   double time_ = 0.0;
   long n_steps_ = 0;
   bool set_up_ = false;
