@@ -9,6 +9,7 @@
 #include <limits>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "dem/core/simulation.h"
 #include "dem/packing/box_sample.h"
@@ -256,6 +257,46 @@ TEST(CriticalTimeStep, TouchingLatticeHasTheSameAutomaticStepOnOneAndTwoThreads)
   std::printf("touching lattice, 150 steps: 1 and 2 threads differ by %.3g of a radius\n",
               worst / kR);
   EXPECT_LT(worst, 1e-12 * kR);
+}
+
+/// Largest position difference (m) between one and two threads after `steps` on the jittered,
+/// overlapping lattice of tests/dem/test_threads.cc (8^3 spheres), at the automatic time step.
+double thread_difference_at_automatic_step(double safety_factor, double restitution, int steps) {
+  std::vector<double> positions[2];
+  for (int threads : {1, 2}) {
+    Simulation sim;
+    lattice(sim, 8, 1.998 * kR, 0.002, 7);
+    sim.contact().restitution = restitution;
+    sim.integration().safety_factor = safety_factor;
+    sim.set_threads(threads);
+    sim.setup();
+    sim.step(steps);
+    for (std::size_t i = 0; i < sim.particles().size(); ++i)
+      for (double v : {sim.particles().x[i], sim.particles().y[i], sim.particles().z[i]})
+        positions[threads - 1].push_back(v);
+  }
+  double worst = 0.0;
+  for (std::size_t k = 0; k < positions[0].size(); ++k)
+    worst = std::max(worst, std::abs(positions[0][k] - positions[1][k]));
+  return worst;
+}
+
+// The 1-vs-2-thread difference of a lattice at the automatic time step does not come from the
+// time step (the same on both, above): without dashpots, or at a smaller safety factor, the two
+// agree to round-off. With restitution 0.5 at the default safety factor 0.8 the difference
+// grows by about 1.3 a step to 0.25 % of a radius in 150 steps: the dashpots, which
+// sqrt(m / k_sum) does not count, put the lattice's fastest (rotational) mode at its stability
+// limit (stable step (2 / omega)(sqrt(1 + zeta^2) - zeta)), and round-off grows there.
+TEST(CriticalTimeStep, LatticeAtTheAutomaticStepAgreesOnOneAndTwoThreadsWithoutDashpots) {
+  const double no_dashpots = thread_difference_at_automatic_step(0.8, 1.0, 150);
+  const double smaller_step = thread_difference_at_automatic_step(0.6, 0.5, 150);
+  const double dashpots = thread_difference_at_automatic_step(0.8, 0.5, 150);
+  std::printf(
+      "1 vs 2 threads after 150 steps, of a radius: restitution 1 safety 0.8: %.3g; "
+      "restitution 0.5 safety 0.6: %.3g; restitution 0.5 safety 0.8: %.3g\n",
+      no_dashpots / kR, smaller_step / kR, dashpots / kR);
+  EXPECT_LT(no_dashpots, 1e-12 * kR);
+  EXPECT_LT(smaller_step, 1e-12 * kR);
 }
 
 }  // namespace
