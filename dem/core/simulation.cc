@@ -609,8 +609,12 @@ void Simulation::step(long n) {
     find_contacts();
     compute_forces();
     integrate();
-    if (n_steps_ % kMotionCheckInterval == 0)
+    if (n_steps_ % kMotionCheckInterval == 0) {
       check_motion_is_bounded();
+      // The critical step of a state the watch found bounded: a list rebuilt while a grain
+      // runs away sees overlaps the instability made, and a critical step that says nothing.
+      bounded_critical_dt_ = critical_dt_;
+    }
   }
   if (step_observer_)
     step_observer_(n_steps_);
@@ -653,9 +657,13 @@ std::string Simulation::unstable_motion_message(std::size_t i, bool finite,
             " rad/s), beyond the " + num(kMaxStepFraction) +
             " a stable explicit integration allows.";
   what += " Time step " + num(dt_) + " s";
-  if (critical_dt_ > 0.0)
-    what += ", " + num(dt_ / critical_dt_) + " times the critical time step " + num(critical_dt_) +
-            " s (sqrt(m / k_sum), thesis Eq. 3.21) at the last neighbour-list " + "rebuild";
+  const bool bounded_known = bounded_critical_dt_ > 0.0;
+  const double critical = bounded_known ? bounded_critical_dt_ : critical_dt_;
+  if (critical > 0.0)
+    what += ", " + num(dt_ / critical) + " times the critical time step " + num(critical) +
+            " s (sqrt(m / k_sum), thesis Eq. 3.21) " +
+            (bounded_known ? "when the motion was last found bounded"
+                           : "at the last neighbour-list rebuild");
   what +=
       ". Likely causes: a time step beyond the critical one (lower Integration/time step, or "
       "Integration/safety factor when the time step is automatic), a stiffness the time "
@@ -663,11 +671,13 @@ std::string Simulation::unstable_motion_message(std::size_t i, bool finite,
   what += contact_.law == ContactLaw::linear ? "Contact/contact modulus" : "Contact/young modulus";
   what +=
       ", the walls' stiffness, bonds or a contact extension changed after the time step "
-      "was fixed), or strong viscous damping (Contact/restitution " +
-      num(contact_.restitution) +
-      ": dashpots shorten the stable step by sqrt(1 + zeta^2) - zeta); local damping "
-      "(Integration/local damping " +
-      num(integration_.local_damping) + ") does not make an unstable time step stable.";
+      "was fixed)";
+  if (contact_.restitution < 1.0)
+    what += ", or strong viscous damping (Contact/restitution " + num(contact_.restitution) +
+            ": dashpots of damping ratio zeta shorten the stable step by sqrt(1 + zeta^2) - "
+            "zeta)";
+  what += "; local damping (Integration/local damping " + num(integration_.local_damping) +
+          ") does not make an unstable time step stable.";
   return what;
 }
 

@@ -202,12 +202,13 @@ class Simulation : public Checkpointable {
   /// over the particle-particle and particle-wall contacts in overlap (J); 0 without extension.
   double extension_energy() const;
 
-  /// Critical time step (s), thesis Eq. 3.21 as PFC: linear law min sqrt(m / k_sum) over
+  /// Critical time step (s), thesis Eq. 3.21 as PFC: min sqrt(m / k_sum) over
   /// particles, k_sum the stiffness of the contacts, walls and bonds acting now (the particle's
   /// own k when it touches nothing; the normal stiffness of a contact extension added to the
   /// contact's), and sqrt(I / (kn_bar I_bond)) for bond bending;
-  /// Hertz-Mindlin the Rayleigh time step. The automatic time step is recomputed at every
-  /// neighbour-list rebuild.
+  /// Hertz-Mindlin the same sum with each contact's (and wall contact's) tangent stiffness
+  /// 2 E* sqrt(R* d) at its current overlap, and at most the Rayleigh time step. The automatic
+  /// time step is recomputed at every neighbour-list rebuild.
   double critical_time_step() const;
   /// The critical time step when the time step was last fixed (setup, a neighbour-list rebuild
   /// under the automatic time step, bonding); 0 before setup() and after a restore.
@@ -382,6 +383,8 @@ class Simulation : public Checkpointable {
   int n_threads_ = 1;
   double dt_ = 0.0;
   double critical_dt_ = 0.0;  // critical_time_step() when dt_ was last fixed
+  // critical_dt_ at the last step the blow-up watch found the motion bounded (0: none yet).
+  double bounded_critical_dt_ = 0.0;
   double time_ = 0.0;
   long n_steps_ = 0;
   bool set_up_ = false;
