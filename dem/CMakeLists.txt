@@ -17,6 +17,7 @@ add_library(sandbridge_dem
   measure/measurement.cc
   measure/sector.cc
   packing/box_sample.cc
+  packing/equilibrium_parameters.cc
   packing/size_distribution.cc
   packing/radius_expansion.cc
   packing/drilling.cc

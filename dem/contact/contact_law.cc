@@ -28,14 +28,29 @@ const ContactLawEntry& contact_law_by_name(const std::string& name) {
   throw InputError("Contact/law", name, "one of " + names);
 }
 
+void ContactParameters::declare_friction(ParameterSchema& s) {
+  s.enter_subsection("Contact");
+  s.declare_real("friction", 0.5, 0.0, 10.0, "1", "Coulomb friction coefficient at contacts.");
+  s.leave_subsection();
+}
+
+double ContactParameters::parse_friction(const ParameterValues& given) {
+  ParameterValues v = given;
+  v.enter_subsection("Contact");
+  const double friction = v.get_real("friction");
+  if (!(friction >= 0.0))
+    throw InputError("Contact/friction", dem::format_number(friction), ">= 0");
+  return friction;
+}
+
 void ContactParameters::declare_parameters(ParameterSchema& s) {
+  declare_friction(s);
   s.enter_subsection("Contact");
   std::vector<std::string> names;
   for (const auto& e : contact_law_table())
     names.push_back(e.name);
   s.declare_selection("law", "linear", names,
                       "Particle-particle contact law, chosen from the table of contact laws.");
-  s.declare_real("friction", 0.5, 0.0, 10.0, "1", "Coulomb friction coefficient at contacts.");
   s.declare_real("shear to normal stiffness ratio", 1.0, 0.0, 10.0, "1",
                  "Ratio ks/kn of the linear law's tangential to normal stiffness.");
   s.declare_real("restitution", 1.0, 0.0, 1.0, "1",
@@ -76,7 +91,7 @@ void ContactParameters::parse_parameters(const ParameterValues& v_in) {
   const auto& entry = contact_law_by_name(v.get_text("law"));
   law = entry.law;
   law_name = entry.name;
-  friction = v.get_real("friction");
+  friction = parse_friction(v_in);
   shear_normal_ratio = v.get_real("shear to normal stiffness ratio");
   restitution = v.get_real("restitution");
   contact_modulus = v.get_real("contact modulus");

@@ -31,6 +31,10 @@ class ContactParameters {
   void parse_parameters(const ParameterValues& values);
   /// Throws InputError for physically impossible values.
   void check() const;
+  /// Contact/friction alone, for the rigs that take their test friction from it but set the
+  /// rest of the contact model themselves (the SDP rigs); declare_parameters declares it too.
+  static void declare_friction(ParameterSchema& schema);
+  static double parse_friction(const ParameterValues& values);
 
   ContactLaw law = ContactLaw::linear;
   std::string law_name = "linear";
