@@ -54,9 +54,16 @@ const Target targets[] = {{"Young modulus", "Young's modulus E (secant at 50 %)"
                           {"Cohesion", "cohesion c", "MPa", 1e6},
                           {"Friction angle", "friction angle phi", "deg", 1.0}};
 
+dem::ParameterSchema equilibrium_schema() {
+  dem::ParameterSchema schema;
+  dem::EquilibriumParameters::declare_parameters(schema);
+  return schema;
+}
+
 void declare_calibration(dealii::ParameterHandler& prm) {
   DemMaterial::declare_parameters(prm);
   CheckpointParameters::declare_parameters(prm);
+  declare_schema(equilibrium_schema(), prm);
   using namespace dealii::Patterns;
   prm.enter_subsection("Calibration");
   prm.declare_entry("consolidation stress", "1e6", Double(0.0, 1e10),
@@ -72,16 +79,6 @@ void declare_calibration(dealii::ParameterHandler& prm) {
                     "Units: 1. A test stops when the deviator has fallen below this fraction of "
                     "its peak.");
   prm.declare_entry("record interval", "200", Integer(1, 100000000), "Steps between records.");
-  prm.declare_entry("stress tolerance", "0.01", Double(0.0, 1.0),
-                    "Units: 1. Relative distance of the wall stresses from their targets when a "
-                    "consolidation or confinement stage is done.");
-  prm.declare_entry("unbalanced force tolerance", "0.01", Double(0.0, 1.0),
-                    "Units: 1. Mean unbalanced over mean contact force when a stage is done (1 % "
-                    "as the thesis).");
-  prm.declare_entry("max equilibrium steps", "200000", Integer(1, 1000000000),
-                    "Steps allowed for each consolidation or confinement stage.");
-  prm.declare_entry("servo max velocity", "1", Double(0.0, 1e3),
-                    "Units: m/s. Largest speed the servo may give a wall.");
   prm.declare_entry("threads", "1", Integer(1, 1024), "OpenMP threads of the DEM.");
   prm.enter_subsection("Targets");
   prm.declare_entry("Young modulus", "0", Double(0.0, 1e15),
@@ -111,6 +108,7 @@ CalibrationScene read_calibration(const dealii::ParameterHandler& const_prm) {
   CalibrationScene s;
   s.material.parse_parameters(const_prm);
   s.checkpoint.parse_parameters(const_prm);
+  s.test.equilibrium.parse_parameters(values_of_schema(equilibrium_schema(), const_prm));
   auto& prm = const_cast<dealii::ParameterHandler&>(const_prm);  // getters are non-const
   if (s.material.packing.vessel.shape != dem::VesselShape::cylinder) {
     prm.enter_subsection("Packing");
@@ -127,10 +125,6 @@ CalibrationScene read_calibration(const dealii::ParameterHandler& const_prm) {
   s.test.max_axial_strain = prm.get_double("max axial strain");
   s.test.post_peak_fraction = prm.get_double("post-peak stop fraction");
   s.test.record_interval = prm.get_integer("record interval");
-  s.test.stress_tolerance = prm.get_double("stress tolerance");
-  s.test.force_tolerance = prm.get_double("unbalanced force tolerance");
-  s.test.max_equilibrium_steps = prm.get_integer("max equilibrium steps");
-  s.test.servo_max_velocity = prm.get_double("servo max velocity");
   s.threads = static_cast<int>(prm.get_integer("threads"));
   prm.enter_subsection("Targets");
   for (const Target& t : targets)
@@ -308,9 +302,10 @@ void prepare_sample(const CalibrationScene& scene, dem::Simulation& sample,
   // the sample is dense and well coordinated when the bonds are installed).
   const dem::CylinderConsolidationResult consolidated = [&] {
     const dem::ScopedFriction packing_friction(sample, scene.material.packing.friction);
-    return dem::consolidate_cylinder(sample, packed.walls, scene.consolidation_stress,
-                                     scene.consolidation_stress, scene.test.stress_tolerance,
-                                     scene.test.force_tolerance, scene.test.max_equilibrium_steps);
+    return dem::consolidate_cylinder(
+        sample, packed.walls, scene.consolidation_stress, scene.consolidation_stress,
+        scene.test.equilibrium.stress_tolerance, scene.test.equilibrium.unbalanced_force_tolerance,
+        scene.test.equilibrium.max_steps);
   }();
   const double porosity = dem::vessel_porosity(sample, packed.walls);
   context.log(std::string("consolidation to ") + dem::format_number(scene.consolidation_stress) +

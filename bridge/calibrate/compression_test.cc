@@ -30,19 +30,20 @@ double grain_lateral_strain(const dem::Simulation& sim, const std::vector<dem::V
 CompressionTestRecord run_compression_test(dem::Simulation& sim, const dem::VesselWalls& w,
                                            const CompressionTestSettings& s,
                                            const std::function<void(double)>& progress) {
+  const dem::EquilibriumParameters& equilibrium = s.equilibrium;
   CompressionTestRecord rec;
   rec.curve.confining_stress = s.confining_stress;
   auto& walls = sim.walls();
   const bool confined = s.confining_stress > 0.0;
   const double r0 = walls[w.outer].radius;
   for (std::size_t k : {w.bottom, w.top, w.outer})
-    walls[k].servo_max_velocity = s.servo_max_velocity;
+    walls[k].servo_max_velocity = equilibrium.servo_max_velocity;
 
   // Confinement stage: hydrostatic sigma_3, or the lateral wall taken away.
   if (confined) {
-    const dem::CylinderConsolidationResult c =
-        dem::consolidate_cylinder(sim, w, s.confining_stress, s.confining_stress,
-                                  s.stress_tolerance, s.force_tolerance, s.max_equilibrium_steps);
+    const dem::CylinderConsolidationResult c = dem::consolidate_cylinder(
+        sim, w, s.confining_stress, s.confining_stress, equilibrium.stress_tolerance,
+        equilibrium.unbalanced_force_tolerance, equilibrium.max_steps);
     rec.confinement_converged = c.converged;
     rec.confinement_steps = c.steps;
   } else {
@@ -56,10 +57,10 @@ CompressionTestRecord run_compression_test(dem::Simulation& sim, const dem::Vess
     }
     const long chunk = 100;
     bool converged = false;
-    while (rec.confinement_steps < s.max_equilibrium_steps && !converged) {
+    while (rec.confinement_steps < equilibrium.max_steps && !converged) {
       sim.step(chunk);
       rec.confinement_steps += chunk;
-      converged = sim.unbalanced_force_ratio() < s.force_tolerance;
+      converged = sim.unbalanced_force_ratio() < equilibrium.unbalanced_force_tolerance;
     }
     rec.confinement_converged = converged;
   }

@@ -11,6 +11,7 @@
 
 #include "bridge/calibrate/strength_analysis.h"
 #include "dem/core/simulation.h"
+#include "dem/packing/equilibrium_parameters.h"
 #include "dem/packing/radius_expansion.h"
 
 namespace sandbridge::bridge {
@@ -21,10 +22,8 @@ struct CompressionTestSettings {
   double max_axial_strain = 0.02;   ///< stop here at the latest
   double post_peak_fraction = 0.8;  ///< stop when the deviator falls below this of its peak
   long record_interval = 200;       ///< steps between records
-  double stress_tolerance = 0.01;   ///< of the confinement stage
-  double force_tolerance = 0.01;    ///< unbalanced force ratio of the confinement stage
-  long max_equilibrium_steps = 200000;
-  double servo_max_velocity = 1.0;  ///< m/s
+  /// Tolerances and step limit of the confinement stage, servo speed of the walls.
+  dem::EquilibriumParameters equilibrium;
 };
 
 struct CompressionTestRecord {

@@ -208,7 +208,8 @@ void run_consolidation(const dealii::ParameterHandler& prm, RunContext& context)
     state.first_wall = dem::add_box_walls(sim, scene.box.sample.lower, scene.box.sample.upper,
                                           scene.box.wall_stiffness, scene.box.wall_friction);
     for (std::size_t k = 0; k < 6; ++k)
-      sim.walls()[state.first_wall + k].servo_max_velocity = scene.box.servo_max_velocity;
+      sim.walls()[state.first_wall + k].servo_max_velocity =
+          scene.box.equilibrium.servo_max_velocity;
     sim.setup();
     // The energy budget from the first step: the walls' work against what the sample stores
     // and dissipates (a restored run carries it on from its checkpoint).
@@ -223,15 +224,17 @@ void run_consolidation(const dealii::ParameterHandler& prm, RunContext& context)
 
   const auto t1 = std::chrono::steady_clock::now();
   if (state.phase == ConsolidationPhase::consolidation) {
-    auto progress = context.progress("consolidation", "steps", scene.box.max_steps);
+    auto progress = context.progress("consolidation", "steps", scene.box.equilibrium.max_steps);
     while (state.phase == ConsolidationPhase::consolidation) {
-      const long n = std::min(check_interval, scene.box.max_steps - state.consolidation_steps);
-      state.result =
-          dem::consolidate_box(sim, state.first_wall, scene.box.target_stress,
-                               scene.box.stress_tolerance, scene.box.unbalanced_force_tolerance, n);
+      const long n =
+          std::min(check_interval, scene.box.equilibrium.max_steps - state.consolidation_steps);
+      state.result = dem::consolidate_box(sim, state.first_wall, scene.box.target_stress,
+                                          scene.box.equilibrium.stress_tolerance,
+                                          scene.box.equilibrium.unbalanced_force_tolerance, n);
       state.consolidation_steps += state.result.steps;
       progress.update(state.consolidation_steps);
-      const bool last = state.result.converged || state.consolidation_steps >= scene.box.max_steps;
+      const bool last =
+          state.result.converged || state.consolidation_steps >= scene.box.equilibrium.max_steps;
       if (last || state.consolidation_steps % history_interval == 0) {
         add_history_row(sim, state);
         if (!last && ++state.history_rows_since_snapshot % rows_per_snapshot == 0)
@@ -261,7 +264,7 @@ void run_consolidation(const dealii::ParameterHandler& prm, RunContext& context)
       // converged, so exactly n steps are cycled.
       const long n = std::min(check_interval, scene.hold.steps - state.hold_steps);
       state.result = dem::consolidate_box(sim, state.first_wall, scene.box.target_stress,
-                                          scene.box.stress_tolerance, 0.0, n);
+                                          scene.box.equilibrium.stress_tolerance, 0.0, n);
       state.hold_steps += state.result.steps;
       progress.update(state.hold_steps);
       const bool last = state.hold_steps >= scene.hold.steps;

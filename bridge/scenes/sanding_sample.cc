@@ -7,16 +7,24 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bridge/input/dem_schema.h"
 #include "bridge/run/progress.h"
 #include "bridge/run/run_context.h"
 #include "bridge/scenes/dem_material.h"
 #include "dem/core/scoped_friction.h"
 #include "dem/packing/box_sample.h"
+#include "dem/packing/equilibrium_parameters.h"
 
 namespace sandbridge::bridge {
 
 namespace {
 constexpr double kPi = 3.14159265358979323846;
+
+dem::ParameterSchema equilibrium_schema() {
+  dem::ParameterSchema schema;
+  dem::EquilibriumParameters::declare_parameters(schema);
+  return schema;
+}
 }  // namespace
 
 void SandingTest::declare_parameters(dealii::ParameterHandler& prm) {
@@ -41,15 +49,6 @@ void SandingTest::declare_parameters(dealii::ParameterHandler& prm) {
   prm.declare_entry("drilling ramp steps", "0", Integer(0, 1000000000),
                     "Steps over which the stiffness of the grains in the hole is lowered to zero "
                     "before they are removed (section 3.4.1); 0 removes them at once.");
-  prm.declare_entry("stress tolerance", "0.01", Double(0.0, 1.0),
-                    "Relative wall stress error accepted at equilibrium. Units: 1.");
-  prm.declare_entry("unbalanced force tolerance", "0.01", Double(0.0, 1.0),
-                    "Mean unbalanced force over mean contact force at equilibrium (1 % in the "
-                    "thesis). Units: 1.");
-  prm.declare_entry("max equilibrium steps", "200000", Integer(1, 1000000000),
-                    "Step limit of each equilibrium stage (consolidation, after drilling).");
-  prm.declare_entry("servo max velocity", "1", Double(0.0, 1e3),
-                    "Speed limit of the servo walls. Units: m/s.");
   prm.declare_entry("flow", "true", Bool(),
                     "Couple the Darcy flow (SPF) after the dry state; false stops at the dry "
                     "state.");
@@ -60,6 +59,7 @@ void SandingTest::declare_parameters(dealii::ParameterHandler& prm) {
                     "Band next to the well and the outer wall left out of the profile. Units: m.");
   prm.declare_entry("threads", "1", Integer(1, 1024), "OpenMP threads of the DEM.");
   prm.leave_subsection();
+  declare_schema(equilibrium_schema(), prm);
 
   prm.enter_subsection("Analytic reference");
   prm.declare_entry("Cohesion", "4.3e6", Double(0.0),
@@ -81,16 +81,18 @@ void SandingTest::parse_parameters(const dealii::ParameterHandler& const_prm) {
   axial_stress = prm.get_double("axial stress");
   bonding_stress = prm.get_double("bonding stress");
   drilling_ramp_steps = prm.get_integer("drilling ramp steps");
-  stress_tolerance = prm.get_double("stress tolerance");
-  force_tolerance = prm.get_double("unbalanced force tolerance");
-  max_equilibrium_steps = prm.get_integer("max equilibrium steps");
-  servo_max_velocity = prm.get_double("servo max velocity");
   flow = prm.get_bool("flow");
   profile_rings = static_cast<int>(prm.get_integer("profile rings"));
   profile_sectors = static_cast<int>(prm.get_integer("profile sectors"));
   profile_margin = prm.get_double("profile margin");
   threads = static_cast<int>(prm.get_integer("threads"));
   prm.leave_subsection();
+  dem::EquilibriumParameters equilibrium;
+  equilibrium.parse_parameters(values_of_schema(equilibrium_schema(), const_prm));
+  stress_tolerance = equilibrium.stress_tolerance;
+  force_tolerance = equilibrium.unbalanced_force_tolerance;
+  max_equilibrium_steps = equilibrium.max_steps;
+  servo_max_velocity = equilibrium.servo_max_velocity;
 }
 
 RisnesInput parse_analytic_reference(const dealii::ParameterHandler& const_prm) {

@@ -33,6 +33,8 @@ struct SandingTest {
   double axial_stress = 60e6;    ///< Pa, platens during consolidation (then held fixed)
   double bonding_stress = 1e6;   ///< Pa, isotropic, at which the bonds are made
   long drilling_ramp_steps = 0;  ///< stiffness ramp before the hole's grains are removed
+  // From the "Equilibrium" subsection (dem::EquilibriumParameters), for every stage after the
+  // packing: both consolidations and the equilibrium after drilling.
   double stress_tolerance = 0.01;
   double force_tolerance = 0.01;
   long max_equilibrium_steps = 200000;
@@ -43,7 +45,7 @@ struct SandingTest {
   double profile_margin = 0.0;  ///< m kept free of rings next to the walls
   int threads = 1;
 
-  /// "Sanding test" and, for the Risnes reference, "Analytic reference".
+  /// "Sanding test", "Equilibrium" and, for the Risnes reference, "Analytic reference".
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(const dealii::ParameterHandler& prm);
 };

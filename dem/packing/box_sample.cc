@@ -24,20 +24,13 @@ void BoxConsolidationParameters::declare_parameters(ParameterSchema& s) {
   s.declare_real("stiffness", 1.0e6, 0.0, 1.0e15, "N/m",
                  "Wall normal stiffness, in series with the particle's (Eq. 4.9); 0 is rigid.");
   s.declare_real("friction", 0.0, 0.0, 10.0, "1", "Wall friction coefficient.");
-  s.declare_real("servo max velocity", 0.2, 0.0, 1.0e3, "m/s",
-                 "Largest speed the servo may give a wall.");
   s.leave_subsection();
   s.enter_subsection("Consolidation");
   s.declare_real("target stress x", 2.0e5, 0.0, 1.0e10, "Pa", "Target stress on the x walls.");
   s.declare_real("target stress y", 2.0e5, 0.0, 1.0e10, "Pa", "Target stress on the y walls.");
   s.declare_real("target stress z", 2.0e5, 0.0, 1.0e10, "Pa", "Target stress on the z walls.");
-  s.declare_real("stress tolerance", 0.01, 0.0, 1.0, "1",
-                 "Relative distance of every wall stress from its target at convergence.");
-  s.declare_real("unbalanced force tolerance", 0.01, 0.0, 1.0, "1",
-                 "Mean unbalanced force over mean contact force at convergence (1 % as the "
-                 "thesis).");
-  s.declare_integer("max steps", 200000, 1, 1000000000, "Steps allowed to converge.");
   s.leave_subsection();
+  EquilibriumParameters::declare_parameters(s);
 }
 
 void BoxConsolidationParameters::parse_parameters(const ParameterValues& v_in) {
@@ -60,14 +53,11 @@ void BoxConsolidationParameters::parse_parameters(const ParameterValues& v_in) {
   v.enter_subsection("Walls");
   wall_stiffness = v.get_real("stiffness");
   wall_friction = v.get_real("friction");
-  servo_max_velocity = v.get_real("servo max velocity");
   v.leave_subsection();
   v.enter_subsection("Consolidation");
   target_stress = {v.get_real("target stress x"), v.get_real("target stress y"),
                    v.get_real("target stress z")};
-  stress_tolerance = v.get_real("stress tolerance");
-  unbalanced_force_tolerance = v.get_real("unbalanced force tolerance");
-  max_steps = v.get_integer("max steps");
+  equilibrium.parse_parameters(v_in);
 }
 
 void add_random_spheres_in_box(Simulation& sim, const BoxSampleRequest& q) {

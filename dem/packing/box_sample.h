@@ -8,6 +8,7 @@
 
 #include "dem/core/parameters.h"
 #include "dem/core/vec3.h"
+#include "dem/packing/equilibrium_parameters.h"
 
 namespace sandbridge::dem {
 
@@ -21,7 +22,8 @@ struct BoxSampleRequest {
   std::uint64_t seed = 1;
 };
 
-/// Parameters of a servo-consolidated box sample (the dem-box-consolidation scene).
+/// Parameters of a servo-consolidated box sample (the dem-box-consolidation scene): Sample,
+/// Walls, Consolidation and the Equilibrium controls of the consolidation.
 struct BoxConsolidationParameters {
   static void declare_parameters(ParameterSchema& schema);
   void parse_parameters(const ParameterValues& values);
@@ -29,11 +31,10 @@ struct BoxConsolidationParameters {
   BoxSampleRequest sample;
   double wall_stiffness = 1.0e6;  ///< N/m
   double wall_friction = 0.0;
-  double servo_max_velocity = 0.2;          ///< m/s
   Vec3 target_stress{2.0e5, 2.0e5, 2.0e5};  ///< Pa
-  double stress_tolerance = 0.01;
-  double unbalanced_force_tolerance = 0.01;
-  long max_steps = 200000;
+  /// Tolerances, step limit and servo speed of the consolidation (and the hold's servo); a
+  /// box built in code keeps its slower servo of 0.2 m/s.
+  EquilibriumParameters equilibrium{0.01, 0.01, 200000, 0.2};
 };
 
 /// Adds n non-overlapping spheres inside the box; throws InputError naming the fraction reached

@@ -38,7 +38,7 @@ std::vector<std::string> with_sets(const std::string& case_file, std::vector<std
                                    bool checkpoints) {
   sets.insert(sets.end(),
               {"Packing/radius min=0.0008", "Packing/max equilibrium steps=5000",
-               "Sanding test/max equilibrium steps=3000",
+               "Equilibrium/max steps=3000",
                "SPF/Coupling cycle/DEM steps per iteration=" + std::to_string(kStepsPerIteration)});
   if (checkpoints)
     sets.push_back("Checkpoint/interval steps=" + std::to_string(kCheckpointSteps));

@@ -7,6 +7,7 @@
 #include <memory>
 #include <sstream>
 
+#include "dem/contact/contact_law.h"
 #include "dem/core/simulation.h"
 #include "dem/packing/box_sample.h"
 #include "dem/packing/radius_expansion.h"
@@ -84,12 +85,12 @@ ConsolidationResult load_through_top(Simulation& sim, std::size_t first, double 
   top.servo = true;
   top.target_stress = target;
   ConsolidationResult r;
-  for (long s = 0; s < q.max_steps; s += 100) {
+  for (long s = 0; s < q.equilibrium.max_steps; s += 100) {
     sim.step(100);
     r.steps = s + 100;
     r.unbalanced_force_ratio = sim.unbalanced_force_ratio();
-    if (std::abs(top.stress() - target) <= q.stress_tolerance * target &&
-        r.unbalanced_force_ratio < q.unbalanced_force_tolerance) {
+    if (std::abs(top.stress() - target) <= q.equilibrium.stress_tolerance * target &&
+        r.unbalanced_force_ratio < q.equilibrium.unbalanced_force_tolerance) {
       r.converged = true;
       break;
     }
@@ -367,9 +368,10 @@ void prepare_sample(Simulation& sim, const OedometerParameters& q,
   // force), then the lateral and bottom walls are fixed.
   const ConsolidationResult seat = consolidate_box(
       sim, first, {q.seating_stress, q.seating_stress, q.seating_stress},
-      irregular ? std::max(0.01, q.stress_tolerance) : q.stress_tolerance,
-      irregular ? std::max(0.01, q.unbalanced_force_tolerance) : q.unbalanced_force_tolerance,
-      q.max_steps);
+      irregular ? std::max(0.01, q.equilibrium.stress_tolerance) : q.equilibrium.stress_tolerance,
+      irregular ? std::max(0.01, q.equilibrium.unbalanced_force_tolerance)
+                : q.equilibrium.unbalanced_force_tolerance,
+      q.equilibrium.max_steps);
   result.converged = seat.converged;
   sim.set_friction(q.friction);
   for (std::size_t k = 0; k < 6; ++k) {
@@ -462,7 +464,7 @@ void OedometerParameters::declare_parameters(ParameterSchema& s) {
                  "expansion (see `seating friction`).");
   s.declare_real("seating friction", 0.5, 0.0, 10.0, "1",
                  "Irregular packing: particle friction while the grown sample is seated; the "
-                 "test then uses `friction`.");
+                 "test then uses Contact/friction.");
   s.declare_integer("seed", 1, 0, 2147483647, "Irregular packing: seed of the placement.");
   s.declare_integer("spheres along x", 25, 1, 100000, "Simple cubic lattice: spheres along x.");
   s.declare_integer("spheres along y", 25, 1, 100000, "Simple cubic lattice: spheres along y.");
@@ -476,7 +478,6 @@ void OedometerParameters::declare_parameters(ParameterSchema& s) {
                  "Normal stiffness k_s = 4 R E_c of one sphere (Table 4.4).");
   s.declare_real("wall stiffness", 7.0e5, 0.0, 1e15, "N/m",
                  "Wall normal stiffness (Table 4.4: 5 x the particle's); 0 is rigid.");
-  s.declare_real("friction", 0.5, 0.0, 10.0, "1", "Particle friction.");
   s.declare_real("water compressibility", 4.6e-10, 0.0, 1e-3, "1/Pa",
                  "Compressibility C_w of the pore water (Table 4.4), > 0.");
   s.declare_real("seating stress", 1.0e4, 0.0, 1e10, "Pa", "Isotropic seating load.");
@@ -516,12 +517,11 @@ void OedometerParameters::declare_parameters(ParameterSchema& s) {
                  "Relative tolerance on each layer's pore pressure ratio (Eq. 4.49).");
   s.declare_integer("target iterations", 40, 1, 10000,
                     "Largest number of DEM equilibria per time to meet the layer targets.");
-  s.declare_real("stress tolerance", 1.0e-3, 0.0, 1.0, "1",
-                 "Relative distance of the top wall stress from its target at equilibrium.");
-  s.declare_real("unbalanced force tolerance", 1.0e-4, 0.0, 1.0, "1",
-                 "Mean unbalanced force over mean contact force at equilibrium.");
-  s.declare_integer("max steps", 400000, 1, 1000000000, "DEM steps allowed per stage.");
   s.leave_subsection();
+  // The test friction and the equilibrium controls have one home each, shared with the other
+  // scenes.
+  ContactParameters::declare_friction(s);
+  EquilibriumParameters::declare_parameters(s);
 }
 
 void OedometerParameters::parse_parameters(const ParameterValues& given) {
@@ -543,7 +543,6 @@ void OedometerParameters::parse_parameters(const ParameterValues& given) {
   density = v.get_real("density");
   particle_stiffness = v.get_real("particle stiffness");
   wall_stiffness = v.get_real("wall stiffness");
-  friction = v.get_real("friction");
   water_compressibility = v.get_real("water compressibility");
   seating_stress = v.get_real("seating stress");
   load_increment = v.get_real("load increment");
@@ -559,9 +558,8 @@ void OedometerParameters::parse_parameters(const ParameterValues& given) {
   viscosity = v.get_real("viscosity");
   target_tolerance = v.get_real("target tolerance");
   max_target_iterations = static_cast<int>(v.get_integer("target iterations"));
-  stress_tolerance = v.get_real("stress tolerance");
-  unbalanced_force_tolerance = v.get_real("unbalanced force tolerance");
-  max_steps = v.get_integer("max steps");
+  friction = ContactParameters::parse_friction(given);
+  equilibrium.parse_parameters(given);
   if (!(water_compressibility > 0.0))
     throw InputError(v.full_path("water compressibility"), format_number(water_compressibility),
                      "a compressibility > 0 (water at 20 C: 4.5e-10 1/Pa)");

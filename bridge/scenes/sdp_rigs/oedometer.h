@@ -43,6 +43,7 @@
 
 #include "dem/core/checkpointable.h"
 #include "dem/core/parameters.h"
+#include "dem/packing/equilibrium_parameters.h"
 
 namespace sandbridge::bridge::sdp {
 
@@ -65,9 +66,9 @@ struct OedometerParameters {
   int spheres_per_layer = 1;          ///< spheres in the height of one layer (Table 4.4: 1)
   double radius = 1.5e-3;
   double density = 2650.0;
-  double particle_stiffness = 1.4e5;  ///< N/m, Table 4.4
-  double wall_stiffness = 7.0e5;      ///< N/m, 5 x particle (Table 4.4)
-  double friction = 0.5;
+  double particle_stiffness = 1.4e5;       ///< N/m, Table 4.4
+  double wall_stiffness = 7.0e5;           ///< N/m, 5 x particle (Table 4.4)
+  double friction = 0.5;                   ///< during the test (Contact/friction)
   double water_compressibility = 4.6e-10;  ///< 1/Pa
   double seating_stress = 1.0e4;           ///< Pa, isotropic seating load
   double load_increment = 1.0e5;           ///< Pa, vertical, undrained
@@ -88,9 +89,9 @@ struct OedometerParameters {
   double viscosity = 1.0e-3;           ///< Pa s; the grid's k / mu is the conductivity / gamma_w
   double target_tolerance = 0.005;     ///< Eq. 4.49
   int max_target_iterations = 40;
-  double stress_tolerance = 1.0e-3;
-  double unbalanced_force_tolerance = 1.0e-4;
-  long max_steps = 400000;
+  /// Tolerances and step limit of every DEM equilibrium ("Equilibrium"; the servo speed is the
+  /// walls' own). Built in code the rig keeps its tighter thesis values.
+  dem::EquilibriumParameters equilibrium{1.0e-4, 1.0e-3, 400000, 1.0};
 };
 
 struct OedometerState {

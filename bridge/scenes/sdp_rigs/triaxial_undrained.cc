@@ -5,6 +5,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "dem/contact/contact_law.h"
 #include "dem/core/simulation.h"
 #include "dem/measure/measurement.h"
 #include "dem/packing/radius_expansion.h"
@@ -32,8 +33,6 @@ void TriaxialTestParameters::declare_parameters(ParameterSchema& s) {
                  "Grain contact modulus E_c, kn = 4 R E_c (Eq. 4.31; Table 5.2: 5.5e7 Pa).");
   s.declare_real("shear to normal stiffness ratio", 1.0, 0.0, 10.0, "1",
                  "ks / kn of grains and walls (Table 5.2: 1).");
-  s.declare_real("friction", 0.3, 0.0, 10.0, "1",
-                 "Grain friction coefficient during the test (Table 5.2: 0.3).");
   s.declare_real("wall stiffness factor", 0.1, 1e-6, 1e6, "1",
                  "Wall normal stiffness over the average grain normal stiffness (Table 5.2: "
                  "0.1).");
@@ -43,7 +42,8 @@ void TriaxialTestParameters::declare_parameters(ParameterSchema& s) {
                  "Porosity 1 - sum V_p / V the grains are drawn for and expanded to.");
   s.declare_real("packing friction", 0.0, 0.0, 10.0, "1",
                  "Grain friction during the radius expansion and the consolidation (0 gives the "
-                 "densest sample); the test friction is set afterwards.");
+                 "densest sample); the test friction, Contact/friction (Table 5.2: 0.3), is set "
+                 "afterwards.");
   s.declare_integer("seed", 1, 0, 2147483647, "Seed of the grain sizes and positions.");
   s.declare_integer("expansion stages", 10, 1, 10000, "Growth stages of the radius expansion.");
   s.declare_integer("steps per stage", 500, 1, 100000000, "DEM steps after each growth stage.");
@@ -53,16 +53,6 @@ void TriaxialTestParameters::declare_parameters(ParameterSchema& s) {
   s.declare_real("horizontal stress", 4.0e5, 1.0, 1e10, "Pa",
                  "Radial consolidation stress sigma_hc, kept by the lateral servo during the "
                  "test (Table 5.3: 400 kPa; Table 5.1: 270 kPa).");
-  s.declare_real("stress tolerance", 0.01, 1e-6, 1.0, "1",
-                 "Relative distance of the wall stresses from their targets at the end of the "
-                 "consolidation.");
-  s.declare_real("unbalanced force tolerance", 0.01, 1e-6, 1.0, "1",
-                 "Mean unbalanced over mean contact force at the end of the packing and the "
-                 "consolidation (1 % as the thesis).");
-  s.declare_integer("max equilibrium steps", 400000, 1, 1000000000,
-                    "DEM steps allowed for the packing equilibrium and for the consolidation.");
-  s.declare_real("servo max velocity", 1.0, 1e-9, 1e3, "m/s",
-                 "Largest speed the servo may give a wall.");
   s.declare_selection("drainage", "undrained", {"drained", "undrained"},
                       "drained: dry grains (the calibration test of Table 5.1); undrained: water "
                       "elements on every contact (Table 5.3, Fig. 5.9).");
@@ -87,6 +77,10 @@ void TriaxialTestParameters::declare_parameters(ParameterSchema& s) {
                  "then stays stiffer than zero.");
   s.declare_integer("threads", 1, 1, 1024, "OpenMP threads of the DEM.");
   s.leave_subsection();
+  // The test friction and the equilibrium controls have one home each, shared with the other
+  // scenes.
+  ContactParameters::declare_friction(s);
+  EquilibriumParameters::declare_parameters(s);
 }
 
 void TriaxialTestParameters::parse_parameters(const ParameterValues& given) {
@@ -99,7 +93,6 @@ void TriaxialTestParameters::parse_parameters(const ParameterValues& given) {
   density = v.get_real("density");
   contact_modulus = v.get_real("contact modulus");
   shear_normal_ratio = v.get_real("shear to normal stiffness ratio");
-  friction = v.get_real("friction");
   wall_stiffness_factor = v.get_real("wall stiffness factor");
   gravity = v.get_bool("gravity");
   local_damping = v.get_real("local damping");
@@ -110,10 +103,8 @@ void TriaxialTestParameters::parse_parameters(const ParameterValues& given) {
   steps_per_stage = v.get_integer("steps per stage");
   vertical_stress = v.get_real("vertical stress");
   horizontal_stress = v.get_real("horizontal stress");
-  stress_tolerance = v.get_real("stress tolerance");
-  unbalanced_force_tolerance = v.get_real("unbalanced force tolerance");
-  max_equilibrium_steps = v.get_integer("max equilibrium steps");
-  servo_max_velocity = v.get_real("servo max velocity");
+  friction = ContactParameters::parse_friction(given);
+  equilibrium.parse_parameters(given);
   drainage =
       v.get_text("drainage") == "drained" ? TriaxialDrainage::drained : TriaxialDrainage::undrained;
   strain_increment = v.get_real("strain increment");
@@ -386,13 +377,13 @@ void TriaxialTest::State::prepare() {
   packing.steps_per_stage = q.steps_per_stage;
   packing.friction = q.packing_friction;
   packing.wall_stiffness = q.wall_stiffness_factor * average_grain_stiffness(q);
-  packing.force_tolerance = q.unbalanced_force_tolerance;
-  packing.max_equilibrium_steps = q.max_equilibrium_steps;
+  packing.force_tolerance = q.equilibrium.unbalanced_force_tolerance;
+  packing.max_equilibrium_steps = q.equilibrium.max_steps;
   const PackingResult packed = pack_by_radius_expansion(sim, packing);
   w = packed.walls;
   for (std::size_t k : {w.bottom, w.top, w.outer}) {
     sim.walls()[k].shear_normal_ratio = q.shear_normal_ratio;
-    sim.walls()[k].servo_max_velocity = q.servo_max_velocity;
+    sim.walls()[k].servo_max_velocity = q.equilibrium.servo_max_velocity;
   }
   result.n_particles = packed.n_particles;
   result.packed_porosity = packed.porosity;
@@ -401,16 +392,16 @@ void TriaxialTest::State::prepare() {
   // sigma_v on the platens: grains without friction cannot hold the deviator of an anisotropic
   // consolidation (Table 5.1: 540/270 kPa) and would flow.
   sim.set_friction(q.packing_friction);
-  const CylinderConsolidationResult isotropic =
-      consolidate_cylinder(sim, w, q.horizontal_stress, q.horizontal_stress, q.stress_tolerance,
-                           q.unbalanced_force_tolerance, q.max_equilibrium_steps);
+  const CylinderConsolidationResult isotropic = consolidate_cylinder(
+      sim, w, q.horizontal_stress, q.horizontal_stress, q.equilibrium.stress_tolerance,
+      q.equilibrium.unbalanced_force_tolerance, q.equilibrium.max_steps);
   sim.set_friction(q.friction);
   result.consolidation_converged = isotropic.converged;
   result.consolidation_steps = isotropic.steps;
   if (q.vertical_stress != q.horizontal_stress) {
-    const CylinderConsolidationResult anisotropic =
-        consolidate_cylinder(sim, w, q.horizontal_stress, q.vertical_stress, q.stress_tolerance,
-                             q.unbalanced_force_tolerance, q.max_equilibrium_steps);
+    const CylinderConsolidationResult anisotropic = consolidate_cylinder(
+        sim, w, q.horizontal_stress, q.vertical_stress, q.equilibrium.stress_tolerance,
+        q.equilibrium.unbalanced_force_tolerance, q.equilibrium.max_steps);
     result.consolidation_converged = result.consolidation_converged && anisotropic.converged;
     result.consolidation_steps += anisotropic.steps;
   }

@@ -38,6 +38,7 @@
 
 #include "dem/core/checkpointable.h"
 #include "dem/core/parameters.h"
+#include "dem/packing/equilibrium_parameters.h"
 
 namespace sandbridge::dem {
 class Simulation;
@@ -64,7 +65,7 @@ struct TriaxialTestParameters {
   double density = 2650.0;             ///< kg/m^3
   double contact_modulus = 5.5e7;      ///< E_c, k = 4 R E_c (Pa)
   double shear_normal_ratio = 1.0;     ///< ks / kn of grains and walls
-  double friction = 0.3;               ///< grain friction during the test
+  double friction = 0.3;               ///< grain friction during the test (Contact/friction)
   double wall_stiffness_factor = 0.1;  ///< wall kn / average grain kn
   bool gravity = false;                ///< 9.8 m/s^2 along -z
   double local_damping = 0.7;
@@ -76,10 +77,9 @@ struct TriaxialTestParameters {
   long steps_per_stage = 500;
   double vertical_stress = 4.0e5;    ///< sigma_v of the consolidation (Pa)
   double horizontal_stress = 4.0e5;  ///< sigma_h of the consolidation and the test (Pa)
-  double stress_tolerance = 0.01;
-  double unbalanced_force_tolerance = 0.01;
-  long max_equilibrium_steps = 400000;
-  double servo_max_velocity = 1.0;  ///< m/s
+  /// Of the packing equilibrium and the consolidation ("Equilibrium"), and the walls' servo
+  /// speed; built in code the rig keeps its larger step limit.
+  dem::EquilibriumParameters equilibrium{0.01, 0.01, 400000, 1.0};
   // Test.
   TriaxialDrainage drainage = TriaxialDrainage::undrained;
   double strain_increment = 5.0e-4;  ///< axial strain per increment (1)

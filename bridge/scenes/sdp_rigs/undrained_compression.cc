@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "dem/contact/contact_law.h"
 #include "dem/core/simulation.h"
 #include "dem/packing/box_sample.h"
 #include "dem/packing/radius_expansion.h"
@@ -48,7 +49,6 @@ void UndrainedCompressionParameters::declare_parameters(ParameterSchema& s) {
                  "Normal stiffness k_s = 4 R E_c of one sphere (Table 4.1).");
   s.declare_real("wall stiffness", 7.0e7, 0.0, 1e15, "N/m",
                  "Wall normal stiffness, in series with the sphere's (Eq. 4.9); 0 is rigid.");
-  s.declare_real("friction", 0.5, 0.0, 10.0, "1", "Particle friction during the test.");
   s.declare_real("preparation friction", 0.0, 0.0, 10.0, "1",
                  "Irregular packing: particle friction while the sample is compacted to the "
                  "seating stress (0 gives a dense sample).");
@@ -71,12 +71,11 @@ void UndrainedCompressionParameters::declare_parameters(ParameterSchema& s) {
   s.declare_real("update tolerance", 2.0e-3, 0.0, 1.0, "1",
                  "Within-step updates: relative difference of the water-element and the "
                  "pore-volume pressure at which a load step is in equilibrium.");
-  s.declare_real("stress tolerance", 1.0e-3, 0.0, 1.0, "1",
-                 "Relative distance of every wall stress from its target at equilibrium.");
-  s.declare_real("unbalanced force tolerance", 1.0e-3, 0.0, 1.0, "1",
-                 "Mean unbalanced force over mean contact force at equilibrium.");
-  s.declare_integer("max steps", 400000, 1, 1000000000, "DEM steps allowed per stage.");
   s.leave_subsection();
+  // The test friction and the equilibrium controls have one home each, shared with the other
+  // scenes.
+  ContactParameters::declare_friction(s);
+  EquilibriumParameters::declare_parameters(s);
 }
 
 void UndrainedCompressionParameters::parse_parameters(const ParameterValues& given) {
@@ -95,7 +94,6 @@ void UndrainedCompressionParameters::parse_parameters(const ParameterValues& giv
   density = v.get_real("density");
   particle_stiffness = v.get_real("particle stiffness");
   wall_stiffness = v.get_real("wall stiffness");
-  friction = v.get_real("friction");
   preparation_friction = v.get_real("preparation friction");
   water_compressibility = v.get_real("water compressibility");
   seating_stress = v.get_real("seating stress");
@@ -105,9 +103,8 @@ void UndrainedCompressionParameters::parse_parameters(const ParameterValues& giv
   incremental_update = v.get_bool("incremental update");
   update_interval = v.get_integer("update interval");
   update_tolerance = v.get_real("update tolerance");
-  stress_tolerance = v.get_real("stress tolerance");
-  unbalanced_force_tolerance = v.get_real("unbalanced force tolerance");
-  max_steps = v.get_integer("max steps");
+  friction = ContactParameters::parse_friction(given);
+  equilibrium.parse_parameters(given);
   if (!(water_compressibility > 0.0))
     throw InputError(v.full_path("water compressibility"), format_number(water_compressibility),
                      "a compressibility > 0 (water at 20 C: 4.5e-10 1/Pa)");
@@ -217,7 +214,7 @@ UndrainedCompressionResult run_undrained_compression(
   };
   const auto equilibrate = [&](double stress, double stress_tolerance, double force_tolerance) {
     const ConsolidationResult r =
-        equilibrate_for(stress, stress_tolerance, force_tolerance, q.max_steps);
+        equilibrate_for(stress, stress_tolerance, force_tolerance, q.equilibrium.max_steps);
     result.converged = result.converged && r.converged;
     return r;
   };
@@ -229,8 +226,8 @@ UndrainedCompressionResult run_undrained_compression(
   // 1. Seating (solid only), to the thesis's 1 % unbalanced-force criterion; the stages that are
   // measured go to the tighter tolerances.
   if (q.seating_stress > 0.0)
-    equilibrate(q.seating_stress, std::max(0.01, q.stress_tolerance),
-                std::max(0.01, q.unbalanced_force_tolerance));
+    equilibrate(q.seating_stress, std::max(0.01, q.equilibrium.stress_tolerance),
+                std::max(0.01, q.equilibrium.unbalanced_force_tolerance));
   seated_yet = true;
   sim.set_friction(q.friction);
   report("seated", 0.1);
@@ -244,7 +241,8 @@ UndrainedCompressionResult run_undrained_compression(
 
   // 2. Drained increment: C_s (Eq. 4.50-4.51) and the water stiffness (Eq. 4.30).
   result.time_step_solid = sim.time_step();
-  equilibrate(q.calibration_stress, q.stress_tolerance, q.unbalanced_force_tolerance);
+  equilibrate(q.calibration_stress, q.equilibrium.stress_tolerance,
+              q.equilibrium.unbalanced_force_tolerance);
   const SampleVolumes drained = volumes();
   const double strain = (seated.total - drained.total) / seated.total;
   result.skeleton_compressibility =
@@ -272,7 +270,7 @@ UndrainedCompressionResult run_undrained_compression(
   PoreVolumeFollowing following;
   following.update_interval = q.update_interval;
   following.tolerance = q.update_tolerance;
-  following.max_steps = q.max_steps;
+  following.max_steps = q.equilibrium.max_steps;
   UndrainedStepDriver driver;
   driver.pore_volume_pressure = [&] {
     return pore_pressure_from_volumes(seated, volumes(), q.water_compressibility).linear;
@@ -283,7 +281,8 @@ UndrainedCompressionResult run_undrained_compression(
   };
   const auto equilibrate_undrained = [&](double stress) {
     driver.equilibrate = [&, stress](long budget) {
-      return equilibrate_for(stress, q.stress_tolerance, q.unbalanced_force_tolerance, budget);
+      return equilibrate_for(stress, q.equilibrium.stress_tolerance,
+                             q.equilibrium.unbalanced_force_tolerance, budget);
     };
     const FollowingResult f = undrained_step_following_pore_volume(water, following, driver);
     result.converged = result.converged && f.converged;

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "dem/core/parameters.h"
+#include "dem/packing/equilibrium_parameters.h"
 
 namespace sandbridge::bridge::sdp {
 
@@ -45,7 +46,7 @@ struct UndrainedCompressionParameters {
   double density = 2650.0;                 ///< kg/m^3
   double particle_stiffness = 1.4e7;       ///< k_s of a sphere (N/m), Table 4.1
   double wall_stiffness = 7.0e7;           ///< N/m
-  double friction = 0.5;                   ///< during the test
+  double friction = 0.5;                   ///< during the test (Contact/friction)
   double preparation_friction = 0.0;       ///< irregular: while the sample is compacted
   double water_compressibility = 4.6e-10;  ///< C_w (1/Pa)
   double seating_stress = 0.0;             ///< Pa
@@ -55,9 +56,9 @@ struct UndrainedCompressionParameters {
   bool incremental_update = true;          ///< Eq. 4.53-4.55 between steps
   long update_interval = 0;                ///< DEM steps between updates within a step; 0: none
   double update_tolerance = 2.0e-3;        ///< relative, water-element vs pore-volume pressure
-  double stress_tolerance = 1.0e-3;        ///< relative, at equilibrium
-  double unbalanced_force_tolerance = 1.0e-3;
-  long max_steps = 400000;  ///< per stage
+  /// Tolerances and step limit of every DEM equilibrium ("Equilibrium"; the servo speed is the
+  /// walls' own). Built in code the rig keeps its tighter thesis values.
+  dem::EquilibriumParameters equilibrium{1.0e-3, 1.0e-3, 400000, 1.0};
 };
 
 struct UndrainedStep {
