@@ -207,6 +207,29 @@ TEST_F(Cli, UnknownKeyIsRejectedWithTheNearestValidOne) {
                   {"unknown parameter 'Loading/Sigma hh'", "did you mean 'Loading/Sigma h"});
 }
 
+// The equilibrium controls and the SDP rigs' test friction live in Equilibrium and Contact only:
+// a case still setting them in a rig's own section is refused, not silently ignored.
+TEST_F(Cli, EquilibriumKeysOfARigsOwnSectionAreUnknown) {
+  const auto path = write_case("moved.prm",
+                               "set Scene = sdp-oedometer\nsubsection Oedometer\n"
+                               "  set unbalanced force tolerance = 0.0001\nend\n");
+  expect_rejected(run_cli("run " + path),
+                  {"moved.prm:3", "unknown parameter 'Oedometer/unbalanced force tolerance'"});
+  const std::string sanding =
+      std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/twc-risnes/twc-risnes-small.prm";
+  for (const char* key : {"Sanding test/max equilibrium steps=1000", "Walls/servo max velocity=0.2",
+                          "Consolidation/stress tolerance=0.01", "Calibration/servo max velocity=1",
+                          "SDP triaxial/friction=0.3", "Undrained compression/max steps=1000"}) {
+    const std::string path_of_key = std::string(key).substr(0, std::string(key).find('='));
+    expect_rejected(run_cli("run " + sanding + " --set \"" + key + "\""),
+                    {"unknown parameter '" + path_of_key + "'"});
+  }
+  // Their one home is range-checked as any other key.
+  expect_rejected(run_cli("run " + sanding + " --quiet --output " + (dir_ / "x").string() +
+                          " --set \"Equilibrium/max steps=0\""),
+                  {"parameter 'Equilibrium/max steps' = '0' is not allowed"});
+}
+
 TEST_F(Cli, ParseErrorNamesFileLineParameterValueAndAllowed) {
   const auto path = write_case("value.prm",
                                "set Scene = risnes-analytic\n\nsubsection Rock\n"

@@ -13,11 +13,38 @@
 #include "dem/core/simulation.h"
 #include "dem/packing/box_sample.h"
 #include "dem/packing/drilling.h"
+#include "dem/packing/equilibrium_parameters.h"
 #include "dem/packing/radius_expansion.h"
 #include "dem/packing/size_distribution.h"
 
 namespace sandbridge::dem {
 namespace {
+
+TEST(EquilibriumParameters, OneSubsectionWithTheThesisDefaultsRefusesControlsNoStageCanMeet) {
+  ParameterSchema schema;
+  EquilibriumParameters::declare_parameters(schema);
+  ASSERT_EQ(schema.entries().size(), 4u);
+  for (const ParameterEntry& e : schema.entries())
+    EXPECT_EQ(e.section, std::vector<std::string>{"Equilibrium"}) << e.name;
+  ParameterValues values = default_values(schema);
+  EquilibriumParameters q;
+  q.parse_parameters(values);
+  EXPECT_DOUBLE_EQ(q.unbalanced_force_tolerance, 0.01);
+  EXPECT_DOUBLE_EQ(q.stress_tolerance, 0.01);
+  EXPECT_EQ(q.max_steps, 200000);
+  EXPECT_DOUBLE_EQ(q.servo_max_velocity, 1.0);
+  for (const char* name :
+       {"unbalanced force tolerance", "stress tolerance", "servo max velocity"}) {
+    ParameterValues bad = values;
+    bad.set(std::string("Equilibrium/") + name, "0");
+    try {
+      q.parse_parameters(bad);
+      FAIL() << name << " = 0 was accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.parameter(), std::string("Equilibrium/") + name);
+    }
+  }
+}
 
 TEST(SizeDistribution, TableMassFractionsAreReproducedBySampling) {
   const SizeDistribution d = SizeDistribution::table({{0.8e-3, 0.0}, {1.6e-3, 0.3}, {2.6e-3, 1.0}});
