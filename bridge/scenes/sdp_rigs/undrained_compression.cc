@@ -51,7 +51,7 @@ void UndrainedCompressionParameters::declare_parameters(ParameterSchema& s) {
                  "Wall normal stiffness, in series with the sphere's (Eq. 4.9); 0 is rigid.");
   s.declare_real("preparation friction", 0.0, 0.0, 10.0, "1",
                  "Irregular packing: particle friction while the sample is compacted to the "
-                 "seating stress (0 gives a dense sample).");
+                 "seating stress (0 gives a dense sample); the test then uses Contact/friction.");
   s.declare_real("water compressibility", 4.6e-10, 0.0, 1e-3, "1/Pa",
                  "Compressibility C_w of the pore water (Table 4.1), > 0.");
   s.declare_real("seating stress", 0.0, 0.0, 1e10, "Pa",
