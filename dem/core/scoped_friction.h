@@ -1,7 +1,8 @@
 #pragma once
-// A friction coefficient for one stage of a run, for example a frictionless consolidation that
-// makes a sample dense before its bonds are installed, after which the material's own friction
-// applies again.
+// Settings of the engine for one stage of a run: a friction coefficient, for example a
+// frictionless consolidation that makes a sample dense before its bonds are installed, after
+// which the material's own friction applies again; the blow-up watch's step-length bound, off
+// while radius expansion grows the grains.
 
 #include "dem/core/simulation.h"
 
@@ -34,6 +35,22 @@ class ScopedFriction {
  private:
   Simulation& sim_;
   double previous_;
+};
+
+/// The blow-up watch's step-length bound (Simulation::set_step_length_watch) on or off for the
+/// lifetime of this object, restored as found when it is destroyed; as ScopedFriction.
+class ScopedStepLengthWatch {
+ public:
+  ScopedStepLengthWatch(Simulation& sim, bool on) : sim_(sim), previous_(sim.step_length_watch()) {
+    sim.set_step_length_watch(on);
+  }
+  ~ScopedStepLengthWatch() { sim_.set_step_length_watch(previous_); }
+  ScopedStepLengthWatch(const ScopedStepLengthWatch&) = delete;
+  ScopedStepLengthWatch& operator=(const ScopedStepLengthWatch&) = delete;
+
+ private:
+  Simulation& sim_;
+  bool previous_;
 };
 
 }  // namespace sandbridge::dem

@@ -632,7 +632,7 @@ void Simulation::check_motion_is_bounded() const {
     // One sum holds every operand: a NaN or an infinity in any of them makes it non-finite.
     if (!std::isfinite(p.x[i] + p.y[i] + p.z[i] + v2 + w2))
       throw UnstableMotionError(unstable_motion_message(i, false, 0.0));
-    if (p.is_fixed(i))
+    if (p.is_fixed(i) || !watch_step_length_)
       continue;  // prescribed motion: a constraint may move a particle by any amount
     const double r = p.radius[i];
     // Displacement of the centre, v dt, and of the surface by the spin, |w| R dt, over R.

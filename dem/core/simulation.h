@@ -231,6 +231,12 @@ class Simulation : public Checkpointable {
   /// time step. Removed particles are not checked, prescribed (flag_fixed) ones for finiteness
   /// only.
   void check_motion_is_bounded() const;
+  /// Whether the watch also bounds the step length (default) or checks finiteness only. Radius
+  /// expansion grows every grain at once, and the overlaps it makes expel grains at speeds no
+  /// loading gives, by a stable integration of a state far from equilibrium: the packer turns
+  /// the step-length bound off while it grows the grains (ScopedStepLengthWatch).
+  void set_step_length_watch(bool on) { watch_step_length_ = on; }
+  bool step_length_watch() const { return watch_step_length_; }
   /// Builds the neighbour list and fixes the time step; throws InputError when the user's time
   /// step exceeds the critical one. Call after adding particles and walls, before step().
   void setup();
@@ -385,6 +391,7 @@ class Simulation : public Checkpointable {
   double critical_dt_ = 0.0;  // critical_time_step() when dt_ was last fixed
   // critical_dt_ at the last step the blow-up watch found the motion bounded (0: none yet).
   double bounded_critical_dt_ = 0.0;
+  bool watch_step_length_ = true;
   double time_ = 0.0;
   long n_steps_ = 0;
   bool set_up_ = false;

@@ -278,7 +278,9 @@ PackingResult pack_by_radius_expansion(Simulation& sim, const RadiusExpansionPar
   {
     const ScopedFriction expansion_friction(sim, q.friction);
     sim.setup();
-    // Growth in equal ratios from s0 to 1, cycling after each stage.
+    // Growth in equal ratios from s0 to 1, cycling after each stage. The grains a stage pushes
+    // apart may fly faster than any loading moves them: the blow-up watch checks finiteness only.
+    const ScopedStepLengthWatch growth(sim, false);
     const double ratio = std::pow(1.0 / s0, 1.0 / q.expansion_stages);
     for (int stage = 0; stage < q.expansion_stages; ++stage) {
       scale_radii(sim, stage + 1 == q.expansion_stages
