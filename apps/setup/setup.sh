@@ -19,8 +19,9 @@ esac
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
 cd "$repo"
 
-# The scene that `demo` runs: the most complete scene the program has.
-default_case=cases/fem-wellbore/fem-wellbore.prm
+# The scene that `demo` runs: the wellbore hybrid (DEM near the well, FEM far field, flow and a
+# drawdown schedule with sand production), about half a minute on two cores.
+default_case=cases/wellbore/wellbore.prm
 build_dir=build/release
 jobs=$(nproc 2>/dev/null || echo 2)
 

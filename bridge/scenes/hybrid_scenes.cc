@@ -30,6 +30,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <memory>
 
@@ -76,6 +77,9 @@ struct NearFlow {
   double flux_tolerance = 1e-3;
   unsigned int iterations = 5;  ///< SPF iterations: flow, load step, block update
   double block_tolerance = 0.05;
+  /// Well pressures (Pa) after the first, SPF/Darcy flow/well pressure, each held for the SPF
+  /// iterations; empty: that one only.
+  std::vector<double> drawdown;
 };
 
 /// The far field and the band between it and the DEM zone.
@@ -173,6 +177,13 @@ void declare_hybrid(dealii::ParameterHandler& prm) {
                     "permeability or porosity changes by more than this between two of them "
                     "(section 3.4.1). Units: 1.");
   prm.leave_subsection();
+  prm.enter_subsection("Drawdown");
+  prm.declare_entry("well pressures", "", dealii::Patterns::Anything(),
+                    "With flow: the well pressures that follow SPF/Darcy flow/well pressure, "
+                    "separated by ';', each held for the SPF iterations of Coupling scheme/flow "
+                    "iterations (a drawdown schedule: each below the last, at least the fluid's "
+                    "cavitation floor 0). Empty: the first well pressure only. Units: Pa.");
+  prm.leave_subsection();
 }
 
 /// The flow grid spans the free grains, from the well to the band's inner edge R_b1, platen to
@@ -225,6 +236,9 @@ HybridScene read_hybrid(const dealii::ParameterHandler& const_prm) {
   s.near_flow.iterations = static_cast<unsigned int>(prm.get_integer("flow iterations"));
   s.near_flow.block_tolerance = prm.get_double("block change tolerance");
   prm.leave_subsection();
+  prm.enter_subsection("Drawdown");
+  s.near_flow.drawdown = parse_real_list(prm.get("well pressures"), "Drawdown/well pressures");
+  prm.leave_subsection();
   {
     const dem::ParameterValues values = values_of_schema(production_schema(), const_prm);
     s.near_flow.grid.parse_parameters(values);
@@ -260,6 +274,19 @@ HybridScene read_hybrid(const dealii::ParameterHandler& const_prm) {
                 s.production.well_radius, "Sanding test/well radius");
   if (s.test.flow)
     check_near_flow_grid(s.near_flow.grid, vessel, r_w, s.far.band_width);
+  require_input(s.test.flow || s.near_flow.drawdown.empty(), "Drawdown/well pressures",
+                static_cast<double>(s.near_flow.drawdown.size()),
+                "empty without flow (Sanding test/flow = false)");
+  double previous = s.near_flow.flow.well_pressure;
+  for (const double p : s.near_flow.drawdown) {
+    require_input(p >= 0.0 && p < previous, "Drawdown/well pressures", p,
+                  "each below the well pressure before it (" + dem::format_number(previous) +
+                      " Pa) and at least 0");
+    previous = p;
+  }
+  require_input(!s.test.flow || s.near_flow.flow.outer_pressure >= s.near_flow.flow.well_pressure,
+                "SPF/Darcy flow/well pressure", s.near_flow.flow.well_pressure,
+                "at most the outer pressure P_0 (the flow goes to the well)");
   s.reference.inner_radius = r_w;
   s.reference.outer_radius = s.far.outer_radius;
   s.reference.height = vessel.height;
@@ -682,6 +709,18 @@ coupling::CouplingScheme make_flow_scheme(coupling::FarFieldFlow& far_flow,
       scheme);
 }
 
+/// The produced sand over the SPF iterations of every drawdown step: sand_curve.csv and a plot.
+void write_sand_curve(RunContext& context, const CsvTable& curve) {
+  context.write_csv("sand_curve.csv", curve);
+  PlotSpec plot;
+  plot.title = "Produced sand over the SPF iterations (drawdown steps)";
+  plot.xlabel = "SPF iteration";
+  plot.ylabel = "produced sand [g]";
+  plot.y_scale = 1e3;
+  plot.series = {{"sand_curve.csv", "iteration [1]", "produced sand [kg]", "produced sand", "o-"}};
+  context.plot("sand_curve", plot);
+}
+
 /// 5. SPF iterations after the dry drilled state: the flow through both models (every block at
 /// k_0 in the first, checked against the closed form), the load step its pressures make (the
 /// seepage forces on the grains, the near field's fluid pushing on the far field), the update
@@ -705,37 +744,60 @@ nlohmann::json run_flow_iterations(
       make_flow_scheme(far_flow, near_flow, scene.near_flow, exact, r_b1);
   flow_scheme.initialize();
 
-  nlohmann::json iterations = nlohmann::json::array(), check;
+  std::vector<double> well_pressures = {fp.well_pressure};
+  well_pressures.insert(well_pressures.end(), scene.near_flow.drawdown.begin(),
+                        scene.near_flow.drawdown.end());
+  nlohmann::json steps = nlohmann::json::array(), check;
+  CsvTable curve;
+  curve.columns = {"iteration [1]", "well pressure [Pa]", "produced sand [kg]",
+                   "well inflow [m^3/s]", "largest block change [1]"};
   bool converged = false;
-  for (unsigned int it = 1; it <= scene.near_flow.iterations && !converged; ++it) {
-    const std::string label = "flow iteration " + std::to_string(it);
-    context.set_phase(label + ": flow");
-    const coupling::WindowReport fr = flow_scheme.advance_window(1.0);
-    if (it == 1)
-      check = flow_check(exact, model.flow, far,
-                         far_field_profile(far.solver(), frame, r_b1, scene.far.outer_radius,
-                                           scene.far.profile_points));
-    const std::vector<double> p_interface = far_flow.field(coupling::kInterfacePressure);
-    far.solver().set_boundary_normal_stress_at_points(fem::BoundaryId::interface, far_flow.points(),
-                                                      p_interface);
-    const coupling::WindowReport mr = mechanical_window(label);
-    const spf::UpdateChange change = model.cycle.update_blocks(0.0);
-    converged = change.max() < scene.near_flow.block_tolerance;
-    context.log(label + ": flow coupling " + std::to_string(fr.iterations) + " iterations (" +
-                (fr.converged ? "converged" : "NOT converged") + "), well inflow " +
-                dem::format_number(model.flow.boundary_fluxes().well) +
-                " m^3/s; largest block change " + dem::format_number(change.max()) + " (" +
-                spf::UpdateChange::name(change.largest) + ", block " +
-                std::to_string(change.block) + "); produced sand " +
-                dem::format_number(production.cumulative_mass()) + " kg");
-    iterations.push_back(
-        {{"flow", to_json(fr)},
-         {"mechanics", to_json(mr)},
-         {"well_inflow_m3_per_s", model.flow.boundary_fluxes().well},
-         {"largest_block_change", change.max()},
-         {"largest_block_change_quantity", spf::UpdateChange::name(change.largest)},
-         {"produced_sand_kg", production.cumulative_mass()}});
+  unsigned int total_iterations = 0;
+  for (std::size_t step = 0; step < well_pressures.size(); ++step) {
+    model.flow.set_well_pressure(well_pressures[step]);
+    nlohmann::json iterations = nlohmann::json::array();
+    converged = false;
+    for (unsigned int it = 1; it <= scene.near_flow.iterations && !converged; ++it) {
+      const std::string label =
+          (well_pressures.size() > 1 ? "drawdown step " + std::to_string(step + 1) + ", "
+                                     : std::string()) +
+          "flow iteration " + std::to_string(it);
+      context.set_phase(label + ": flow");
+      const coupling::WindowReport fr = flow_scheme.advance_window(1.0);
+      if (++total_iterations == 1)
+        check = flow_check(exact, model.flow, far,
+                           far_field_profile(far.solver(), frame, r_b1, scene.far.outer_radius,
+                                             scene.far.profile_points));
+      const std::vector<double> p_interface = far_flow.field(coupling::kInterfacePressure);
+      far.solver().set_boundary_normal_stress_at_points(fem::BoundaryId::interface,
+                                                        far_flow.points(), p_interface);
+      const coupling::WindowReport mr = mechanical_window(label);
+      const spf::UpdateChange change = model.cycle.update_blocks(0.0);
+      converged = change.max() < scene.near_flow.block_tolerance;
+      context.log(label + ": flow coupling " + std::to_string(fr.iterations) + " iterations (" +
+                  (fr.converged ? "converged" : "NOT converged") + "), well inflow " +
+                  dem::format_number(model.flow.boundary_fluxes().well) +
+                  " m^3/s; largest block change " + dem::format_number(change.max()) + " (" +
+                  spf::UpdateChange::name(change.largest) + ", block " +
+                  std::to_string(change.block) + "); produced sand " +
+                  dem::format_number(production.cumulative_mass()) + " kg");
+      iterations.push_back(
+          {{"flow", to_json(fr)},
+           {"mechanics", to_json(mr)},
+           {"well_inflow_m3_per_s", model.flow.boundary_fluxes().well},
+           {"largest_block_change", change.max()},
+           {"largest_block_change_quantity", spf::UpdateChange::name(change.largest)},
+           {"produced_sand_kg", production.cumulative_mass()}});
+      curve.rows.push_back({static_cast<double>(total_iterations), well_pressures[step],
+                            production.cumulative_mass(), model.flow.boundary_fluxes().well,
+                            change.max()});
+    }
+    steps.push_back({{"well_pressure_Pa", well_pressures[step]},
+                     {"iterations", iterations},
+                     {"converged", converged},
+                     {"produced_sand_kg", production.cumulative_mass()}});
   }
+  write_sand_curve(context, curve);
 
   context.set_phase("reports with flow");
   const Profile dem_zone = measure_profile(sim, frame, r_b1, t, &model.flow);
@@ -743,7 +805,7 @@ nlohmann::json run_flow_iterations(
                                              scene.far.profile_points);
   RisnesInput in = scene.reference;
   in.outer_pressure = fp.outer_pressure;
-  in.inner_pressure = fp.well_pressure;
+  in.inner_pressure = well_pressures.back();
   const RisnesSolution risnes(in);
   write_profiles(context, "profile_hybrid_flow",
                  "Hybrid with flow: effective stresses against Risnes", dem_zone, far_zone, risnes,
@@ -765,8 +827,9 @@ nlohmann::json run_flow_iterations(
       " %, interface flux " +
       dem::format_number(100.0 * check["interface_flux_relative_error"].get<double>()) + " %");
   return {{"outer_pressure_Pa", fp.outer_pressure},
-          {"well_pressure_Pa", fp.well_pressure},
-          {"iterations", iterations},
+          {"well_pressure_Pa", well_pressures.back()},
+          {"iterations", steps.back()["iterations"]},
+          {"drawdown_steps", steps},
           {"converged", converged},
           {"first_iteration_against_closed_form", check},
           {"plastic_radius_dem_m", peak_radius(dem_zone)},
@@ -972,23 +1035,39 @@ void run_hybrid(const dealii::ParameterHandler& prm, RunContext& context) {
     res["with_flow"] = run_flow_iterations(scene, sim, frame, *near_flow_model, far, run_window,
                                            production, r_b1, r_b2, context);
   }
-  res["produced_grains"] = production.cumulative_grains();
-  res["produced_sand_kg"] = production.cumulative_mass();
+  write_sand_production(context, production, sim.time());
+  Section section;
+  section.axis_x = frame.axis_x;
+  section.axis_y = frame.axis_y;
+  section.well_radius = t.well_radius;
+  const BreakCounts breaks = write_breakout_map(
+      context, "breakout", "Bond breaks (red tension, blue shear)", sim.bonds(), section);
+  res["bond_breaks_tension"] = breaks.tension;
+  res["bond_breaks_shear"] = breaks.shear;
   res["wall_seconds"] = seconds_since(t_start);
 
   context.write_text("far_field.vtu", far.solver().vtu());
   dem::SnapshotSeries snapshots(context.output_dir() / "particles", "particles");
   snapshots.write_particles(sim.particles(), sim.time());
-  context.log("far field for ParaView: " + (context.output_dir() / "far_field.vtu").string() +
-              "; particles: " + snapshots.xdmf_path().string());
+  const std::filesystem::path plots = context.output_dir() / "plots";
+  context.log("produced sand " + dem::format_number(1e3 * production.cumulative_mass()) + " g (" +
+              std::to_string(production.cumulative_grains()) + " grains); curves: " +
+              (plots / (t.flow ? "sand_curve.png" : "sand_production.png")).string());
+  context.log("breakout map: " + (plots / "breakout.png").string() +
+              "; stress profiles against "
+              "Risnes: " +
+              (plots / (t.flow ? "profile_hybrid_flow.png" : "profile_hybrid.png")).string());
+  context.log("ParaView: far field " + (context.output_dir() / "far_field.vtu").string() +
+              ", grains " + snapshots.xdmf_path().string());
 }
 
 }  // namespace
 
 std::vector<Scene> hybrid_scenes() {
   return {{"hybrid-twc",
-           "thick-walled cylinder: bonded DEM near the well, plane-strain FEM far field, joined "
-           "in an overlap band (dry)",
+           "thick-walled cylinder or wellbore: bonded DEM near the well, plane-strain Biot FEM "
+           "far field, joined in an overlap band; dry, or with the steady flow from P_0 through "
+           "both models and a drawdown schedule",
            declare_hybrid, run_hybrid, check_hybrid}};
 }
 

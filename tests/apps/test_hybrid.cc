@@ -13,7 +13,10 @@
 //   models (pressure within 1 % of P_0 - P_w, well inflow and interface flux within 2 %, the
 //   flux one model passes the flux the other receives); half-cylinder equilibrium in total
 //   stress; the far field's sigma'_theta against Risnes with flow.
-// - Bad band input stops with exit 2 naming the parameter.
+// - The wellbore (cases/wellbore): grains, DEM zone and slab scaled by 12.5 from the small
+//   cylinder keep the material (the stiffness probe reads the small cylinder's modulus); the
+//   drawdown schedule runs through both models with the checks above.
+// - Bad band, grid or drawdown input stops with exit 2 naming the parameter.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -35,6 +38,15 @@ std::string case_file() {
 
 std::string flow_case_file() {
   return std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/hybrid-twc/hybrid-twc-flow-small.prm";
+}
+
+std::string wellbore_case_file() {
+  return std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/wellbore/wellbore.prm";
+}
+
+nlohmann::json results_of(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  return nlohmann::json::parse(in)["results"];
 }
 
 std::string at_40_mpa() {
@@ -125,6 +137,49 @@ TEST(HybridTwc, FlowThroughBothModelsMeetsRadialFlowAndBalancesTotalStressOverSe
   EXPECT_LT(far_error_sum / n_seeds, 0.05);
 }
 
+TEST(HybridWellbore, ScaledGrainsKeepTheMaterialAndTheDrawdownRunsThroughBothModels) {
+  const fs::path wellbore = scratch("wellbore"), cylinder = scratch("cylinder");
+  const auto w = run_cli("run " + wellbore_case_file() + " --quiet --output " + wellbore.string());
+  ASSERT_EQ(w.exit_code, 0) << w.output;
+  // The small cylinder at the wellbore's stress: the same sample 12.5 times smaller.
+  const auto c = run_cli("run " + case_file() + " --quiet --output " + cylinder.string() +
+                         " --set 'Sanding test/Sigma H=30e6' --set 'Sanding test/Sigma h=30e6'"
+                         " --set 'Sanding test/axial stress=30e6'");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  const nlohmann::json rw = results_of(wellbore), rc = results_of(cylinder);
+  const double k_wellbore = rw["stiffness"]["dem_in_plane_bulk_modulus_Pa"].get<double>();
+  const double k_cylinder = rc["stiffness"]["dem_in_plane_bulk_modulus_Pa"].get<double>();
+  // Exactly similar in exact arithmetic; round-off makes the scaled sample another realization
+  // of the same material. Seeds 1-4 measured pair differences of 0.01-3.4 % and means within
+  // 0.4 %, against a seed-to-seed spread of K of 2.4 % (standard deviation): 5 %.
+  EXPECT_NEAR(k_wellbore, k_cylinder, 0.05 * k_cylinder);
+
+  const nlohmann::json& flow = rw["with_flow"];
+  ASSERT_EQ(flow["drawdown_steps"].size(), 3u);
+  double previous_inflow = 0.0;
+  for (const auto& step : flow["drawdown_steps"]) {
+    for (const auto& it : step["iterations"]) {
+      EXPECT_TRUE(it["flow"]["converged"].get<bool>()) << it.dump();
+      EXPECT_TRUE(it["mechanics"]["converged"].get<bool>()) << it.dump();
+    }
+    // A lower well pressure draws more fluid (Darcy: the rate follows P_0 - P_w).
+    const double inflow = step["iterations"].back()["well_inflow_m3_per_s"].get<double>();
+    EXPECT_GT(inflow, previous_inflow) << step.dump();
+    previous_inflow = inflow;
+  }
+  const nlohmann::json& check = flow["first_iteration_against_closed_form"];
+  EXPECT_LT(check["pressure_max_error_near_field"].get<double>(), 0.01);
+  EXPECT_LT(check["pressure_max_error_far_field"].get<double>(), 0.01);
+  EXPECT_LT(check["well_inflow_relative_error"].get<double>(), 0.02);
+  EXPECT_LT(flow["hoop_force_balance_relative_error"].get<double>(), 0.02);
+  EXPECT_LT(flow["elastic_sigma_theta_error"]["far_field_mean"].get<double>(), 0.05);
+  for (const char* f : {"plots/sand_curve.png", "plots/breakout.png", "profile_hybrid_flow.csv",
+                        "far_field.vtu", "particles/particles.xdmf"})
+    EXPECT_TRUE(fs::exists(wellbore / f)) << f;
+  fs::remove_all(wellbore);
+  fs::remove_all(cylinder);
+}
+
 TEST(HybridTwc, ABandNarrowerThanTwoGrainsOrAFarFieldInsideTheDemZoneIsRefused) {
   const fs::path dir = scratch("bad");
   const auto narrow = run_cli("run " + case_file() + " --quiet --output " + dir.string() +
@@ -141,6 +196,15 @@ TEST(HybridTwc, ABandNarrowerThanTwoGrainsOrAFarFieldInsideTheDemZoneIsRefused) 
   EXPECT_EQ(grid.exit_code, 2);
   EXPECT_NE(grid.output.find("SPF/Flow grid/outer radius"), std::string::npos) << grid.output;
   EXPECT_NE(grid.output.find("0.016"), std::string::npos) << grid.output;
+  // A drawdown schedule must lower the well pressure step by step.
+  const auto rising = run_cli("run " + wellbore_case_file() + " --quiet --output " + dir.string() +
+                              " --set 'Drawdown/well pressures=14e6; 15e6'");
+  EXPECT_EQ(rising.exit_code, 2);
+  EXPECT_NE(rising.output.find("Drawdown/well pressures"), std::string::npos) << rising.output;
+  const auto text = run_cli("run " + wellbore_case_file() + " --quiet --output " + dir.string() +
+                            " --set 'Drawdown/well pressures=14 MPa'");
+  EXPECT_EQ(text.exit_code, 2);
+  EXPECT_NE(text.output.find("14 MPa"), std::string::npos) << text.output;
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
   fs::remove_all(dir);
 }
