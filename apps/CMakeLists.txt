@@ -7,6 +7,7 @@ add_library(sandbridge_cli
   cli/case_reader.cc
   cli/params_command.cc
   cli/run_command.cc
+  cli/study_command.cc
   cli/verify_command.cc
   cli/version.cc
 )

@@ -29,6 +29,8 @@ const Subcommand subcommands[] = {
     {"bench", "benchmarks: throughput and memory of the engines", sandbridge::apps::bench_command},
     {"calibrate", "virtual UCS and triaxial tests of a DEM material against target properties",
      sandbridge::apps::calibrate_command},
+    {"study", "hybrid-vs-dem: the same cylinder as pure DEM and as the hybrid, compared",
+     sandbridge::apps::study_command},
 };
 
 void print_help() {

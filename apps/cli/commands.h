@@ -14,6 +14,7 @@ int params_command(const Arguments& args);
 int verify_command(const Arguments& args);
 int bench_command(const Arguments& args);
 int calibrate_command(const Arguments& args);
+int study_command(const Arguments& args);
 
 /// The parameter reference as markdown: every parameter with type and allowed values, default,
 /// units and meaning (`sandbridge params`, committed as cases/parameters.md).

@@ -13,6 +13,8 @@ sandbridge_cli_test(test_resume test_resume.cc)
 
 # The hybrid thick-walled cylinder: DEM near field, FEM far field, overlap band (three samples, about a minute).
 sandbridge_cli_test(test_hybrid test_hybrid.cc PROPERTIES TIMEOUT 600 LABELS hybrid)
+# sandbridge study hybrid-vs-dem on a 40 mm cylinder (pure DEM and one hybrid, about a minute).
+sandbridge_cli_test(test_study test_study.cc PROPERTIES TIMEOUT 600 LABELS hybrid)
 
 # The fem-wellbore scene: iterative against direct solver, transient and undrained modes (about 10 s).
 sandbridge_cli_test(test_fem_wellbore test_fem_wellbore.cc PROPERTIES LABELS fem)
