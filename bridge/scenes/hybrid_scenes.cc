@@ -430,6 +430,24 @@ nlohmann::json to_json(const ZoneErrors& dem_zone, const ZoneErrors& far_zone) {
           {"far_field_elastic_points", far_zone.points}};
 }
 
+/// The plastic radius by the Mohr-Coulomb envelope of the Risnes input (wellbore_profile.h).
+nlohmann::json envelope_json(const Profile& dem_zone, const HybridScene& scene) {
+  const EnvelopeRadius e = envelope_radius(
+      dem_zone, scene.test.well_radius, scene.reference.cohesion, scene.reference.friction_angle);
+  return {{"radius_m", e.radius},
+          {"uncertainty_m", e.uncertainty},
+          {"reaches_the_band", e.beyond_profile}};
+}
+
+/// "0.0142 +- 0.001 m (Mohr-Coulomb envelope)" for the log.
+std::string describe_envelope(const Profile& dem_zone, const HybridScene& scene) {
+  const EnvelopeRadius e = envelope_radius(
+      dem_zone, scene.test.well_radius, scene.reference.cohesion, scene.reference.friction_angle);
+  return (e.beyond_profile ? std::string("beyond ") : std::string()) +
+         dem::format_number(e.radius) + " +- " + dem::format_number(e.uncertainty) +
+         " m (Mohr-Coulomb envelope)";
+}
+
 /// "4.2 %", or what stands in for it when no point is elastic.
 std::string percent_or_none(const ZoneErrors& e, double v) {
   return e.points > 0 ? dem::format_number(100.0 * v) + " %" : "none (no point is elastic)";
@@ -816,7 +834,8 @@ nlohmann::json run_flow_iterations(
       "with flow: sigma'_theta against Risnes where it is elastic: DEM zone mean " +
       percent_or_none(dem_err, dem_err.mean) + ", far field mean " +
       percent_or_none(far_err, far_err.mean) + "; plastic radius DEM " +
-      dem::format_number(peak_radius(dem_zone)) + " m, Risnes " +
+      dem::format_number(peak_radius(dem_zone)) + " m (sigma'_theta peak), " +
+      describe_envelope(dem_zone, scene) + ", Risnes " +
       dem::format_number(risnes.plastic_radius()) +
       " m; first iteration's flow against "
       "the closed form: pressure within " +
@@ -833,6 +852,7 @@ nlohmann::json run_flow_iterations(
           {"converged", converged},
           {"first_iteration_against_closed_form", check},
           {"plastic_radius_dem_m", peak_radius(dem_zone)},
+          {"plastic_radius_envelope", envelope_json(dem_zone, scene)},
           {"plastic_radius_risnes_m", risnes.plastic_radius()},
           {"elastic_sigma_theta_error", to_json(dem_err, far_err)},
           {"hoop_force_balance_relative_error",
@@ -998,6 +1018,7 @@ void run_hybrid(const dealii::ParameterHandler& prm, RunContext& context) {
                      {"converged", drilled_step.converged},
                      {"dem_steps", near.total_steps()}};
   res["plastic_radius_dem_m"] = peak_radius(dem_zone);
+  res["plastic_radius_envelope"] = envelope_json(dem_zone, scene);
   res["plastic_radius_risnes_m"] = risnes.plastic_radius();
   res["elastic_sigma_theta_error"] = to_json(dem_err, far_err);
   res["stiffness"] = {{"dem_in_plane_bulk_modulus_Pa", probe.in_plane_bulk},
@@ -1017,7 +1038,8 @@ void run_hybrid(const dealii::ParameterHandler& prm, RunContext& context) {
   context.log("sigma_theta against Risnes where it is elastic: DEM zone mean " +
               percent_or_none(dem_err, dem_err.mean) + ", far field mean " +
               percent_or_none(far_err, far_err.mean) + "; plastic radius DEM " +
-              dem::format_number(peak_radius(dem_zone)) + " m, Risnes " +
+              dem::format_number(peak_radius(dem_zone)) + " m (sigma_theta peak), " +
+              describe_envelope(dem_zone, scene) + ", Risnes " +
               dem::format_number(risnes.plastic_radius()) + " m");
 
   // 5. With flow: SPF iterations through both models.

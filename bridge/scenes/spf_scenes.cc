@@ -73,15 +73,8 @@ struct SandingScene {
   CheckpointParameters checkpoint;
 };
 
-/// The grid and the production zone must sit where the sample and its hole are: a mismatch is
-/// an input error naming the parameter and the value that fits.
-void require_matching(double given, double expected, const std::string& parameter) {
-  if (std::abs(given - expected) > 1e-9 * std::max(1.0, std::abs(expected)))
-    throw InputError(parameter, dem::format_number(given),
-                     dem::format_number(expected) +
-                         " (from the sample and Sanding test/well "
-                         "radius)");
-}
+/// Where the grid and the production zone of a sanding scene take their values from.
+constexpr const char* kFromTheSample = " (from the sample and Sanding test/well radius)";
 
 SandingScene read_sanding(const dealii::ParameterHandler& const_prm) {
   SandingScene s;
@@ -121,15 +114,18 @@ SandingScene read_sanding(const dealii::ParameterHandler& const_prm) {
   require_input(t.profile_margin < 0.25 * (f.outer_radius - t.well_radius),
                 "Sanding test/profile margin", t.profile_margin,
                 "less than a quarter of the wall thickness");
-  require_matching(s.grid.inner_radius, t.well_radius, "SPF/Flow grid/inner radius");
-  require_matching(s.grid.outer_radius, f.outer_radius, "SPF/Flow grid/outer radius");
-  require_matching(s.grid.bottom, f.bottom, "SPF/Flow grid/bottom");
-  require_matching(s.grid.height, f.height, "SPF/Flow grid/height");
-  require_matching(s.grid.centre_x, f.axis_x, "SPF/Flow grid/centre x");
-  require_matching(s.grid.centre_y, f.axis_y, "SPF/Flow grid/centre y");
-  require_matching(s.production.well_radius, t.well_radius, "Sand production/well radius");
-  require_matching(s.production.well_x, f.axis_x, "Sand production/well axis x");
-  require_matching(s.production.well_y, f.axis_y, "Sand production/well axis y");
+  require_matching(s.grid.inner_radius, t.well_radius, "SPF/Flow grid/inner radius",
+                   kFromTheSample);
+  require_matching(s.grid.outer_radius, f.outer_radius, "SPF/Flow grid/outer radius",
+                   kFromTheSample);
+  require_matching(s.grid.bottom, f.bottom, "SPF/Flow grid/bottom", kFromTheSample);
+  require_matching(s.grid.height, f.height, "SPF/Flow grid/height", kFromTheSample);
+  require_matching(s.grid.centre_x, f.axis_x, "SPF/Flow grid/centre x", kFromTheSample);
+  require_matching(s.grid.centre_y, f.axis_y, "SPF/Flow grid/centre y", kFromTheSample);
+  require_matching(s.production.well_radius, t.well_radius, "Sand production/well radius",
+                   kFromTheSample);
+  require_matching(s.production.well_x, f.axis_x, "Sand production/well axis x", kFromTheSample);
+  require_matching(s.production.well_y, f.axis_y, "Sand production/well axis y", kFromTheSample);
 
   r.inner_radius = t.well_radius;
   r.outer_radius = f.outer_radius;

@@ -70,6 +70,28 @@ double peak_radius(const Profile& p) {
   return p.r[k] + 0.5 * h * (y0 - y2) / curvature;
 }
 
+EnvelopeRadius envelope_radius(const Profile& p, double well_radius, double cohesion,
+                               double friction_angle) {
+  const double q = std::pow(std::tan(0.25 * M_PI + 0.5 * friction_angle), 2);
+  const double c0 = 2.0 * cohesion * std::sqrt(q);
+  const auto excess = [&](std::size_t k) { return p.sigma_theta[k] - (q * p.sigma_r[k] + c0); };
+  EnvelopeRadius e;
+  e.uncertainty = p.r.size() > 1 ? 0.5 * (p.r[1] - p.r[0]) : 0.0;
+  std::size_t k = 0;
+  while (k < p.r.size() && excess(k) >= 0.0)
+    ++k;
+  if (k == 0) {
+    e.radius = well_radius;
+  } else if (k == p.r.size()) {
+    e.radius = p.r.back();
+    e.beyond_profile = true;
+  } else {
+    const double f0 = excess(k - 1), f1 = excess(k);
+    e.radius = p.r[k - 1] + (p.r[k] - p.r[k - 1]) * f0 / (f0 - f1);
+  }
+  return e;
+}
+
 ProfileComparison report_profile(RunContext& context, const std::string& name,
                                  const std::string& title, const Profile& p,
                                  const std::optional<RisnesSolution>& risnes,

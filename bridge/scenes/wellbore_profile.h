@@ -40,6 +40,22 @@ Profile measure_profile(const dem::Simulation& sim, const SampleFrame& frame, do
 /// it), refined by the vertex of the parabola through the peak ring and its neighbours.
 double peak_radius(const Profile& profile);
 
+/// A second, independent measure of the plastic radius: where the measured effective stresses
+/// leave the Mohr-Coulomb envelope of the material (c, phi in radians, the Risnes input),
+/// f = sigma'_theta - (q sigma'_r + C_0), q = tan^2(pi/4 + phi/2), C_0 = 2 c sqrt(q) (the
+/// yield condition of Risnes et al. 1982, Eq. 3.24's plastic zone; compression positive). The
+/// rings from the hole outwards up to the first one with f < 0 are on the envelope; the radius
+/// is where f, linear between that ring and the one before, is zero. The uncertainty is half a
+/// ring width. The hole's radius when the first ring is already inside the envelope; the last
+/// ring's radius when no ring is (the plastic zone reaches beyond the profile).
+struct EnvelopeRadius {
+  double radius = 0.0;       ///< m
+  double uncertainty = 0.0;  ///< m, half the ring spacing
+  bool beyond_profile = false;
+};
+EnvelopeRadius envelope_radius(const Profile& profile, double well_radius, double cohesion,
+                               double friction_angle);
+
 struct ProfileComparison {
   double plastic_radius_dem = 0.0, plastic_radius_risnes = 0.0;
   double elastic_sigma_theta_max_error = 0.0;  ///< relative, rings beyond the Risnes R_c
