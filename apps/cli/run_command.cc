@@ -168,7 +168,19 @@ class OutputFolderLock {
                       (pid.empty() ? std::string() : " (process " + pid + ")") +
                       "; wait for it to end or choose another folder");
     }
-    std::ofstream(dir / kFile) << ::getpid() << "\n";
+    // The first file written into the folder: a folder that takes no files is refused here, as
+    // bad input, rather than failing the run once it has started.
+    errno = 0;
+    std::ofstream holder(dir / kFile);
+    holder << ::getpid() << "\n";
+    holder.flush();
+    if (!holder) {
+      const int why = errno;
+      ::close(fd_);
+      fd_ = -1;
+      throw CaseError("--output '" + dir.string() + "' is not writable: " +
+                      (why != 0 ? std::strerror(why) : "a file cannot be created in it"));
+    }
   }
   ~OutputFolderLock() {
     if (fd_ >= 0)
@@ -192,7 +204,7 @@ bool holds_nothing(const fs::path& dir) {
 // A folder sandbridge may write into: new, empty, or (with --overwrite) an earlier run's output.
 // Never deletes a folder that does not look like one of ours, nor one another run is writing.
 // Returns the lock on it, held until the run ends.
-std::unique_ptr<OutputFolderLock> prepare_output(const RunOptions& options) {
+std::unique_ptr<OutputFolderLock> prepare_output_folder(const RunOptions& options) {
   const fs::path dir = options.output;
   if (fs::exists(dir) && !fs::is_directory(dir))
     throw CaseError("--output '" + dir.string() + "' exists and is not a folder");
@@ -216,6 +228,16 @@ std::unique_ptr<OutputFolderLock> prepare_output(const RunOptions& options) {
     if (entry.path().filename() != OutputFolderLock::kFile)
       fs::remove_all(entry.path());
   return lock;
+}
+
+// Any file-system error on the way (a parent that is a file, a folder that cannot be listed) is
+// a folder the user chose that cannot be used: bad input, named as the option.
+std::unique_ptr<OutputFolderLock> prepare_output(const RunOptions& options) {
+  try {
+    return prepare_output_folder(options);
+  } catch (const fs::filesystem_error& e) {
+    throw CaseError("--output '" + options.output + "' cannot be used: " + e.code().message());
+  }
 }
 
 // The first line where two texts differ, as "line N: 'a' against 'b'".

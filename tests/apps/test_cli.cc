@@ -300,3 +300,23 @@ TEST_F(Cli, BenchRecordsItsContactLoopAndRejectsAnUnknownOne) {
     EXPECT_GT(s["particle_steps_per_second"].get<double>(), 0.0);
   }
 }
+
+
+// A folder that cannot be made or written into is a mistake on the command line, not a failed
+// run. (Tests may run as root, who may write anywhere a file system allows: hence a file as a
+// parent and /proc.)
+TEST_F(Cli, AnOutputFolderThatCannotBeWrittenIsBadInput) {
+  const auto file = write_case("plain-file", "not a folder\n");
+  for (const std::string& output :
+       {file + "/x", std::string("/proc/sandbridge-x"), std::string("/proc/self/sandbridge-x")})
+    expect_rejected(run_cli("run " + demo() + " --quiet --output " + output),
+                    {"--output '" + output + "'"});
+  // A folder without write permission (which root ignores).
+  const fs::path read_only = dir_ / "read-only";
+  fs::create_directories(read_only);
+  fs::permissions(read_only, fs::perms::owner_read | fs::perms::owner_exec);
+  if (::geteuid() != 0)
+    expect_rejected(run_cli("run " + demo() + " --quiet --output " + read_only.string()),
+                    {"--output '" + read_only.string() + "' is not writable"});
+  fs::permissions(read_only, fs::perms::owner_all);
+}
