@@ -6,7 +6,9 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -140,13 +142,13 @@ void CaseReader::set_value(const std::string& path, const std::string& value,
                            const std::string& where) {
   const auto entry = std::find_if(declared_.begin(), declared_.end(),
                                   [&](const DeclaredEntry& e) { return e.path == path; });
+  const auto parts = split_path(path);
   if (entry == declared_.end()) {
     const std::string nearest = nearest_path(path);
     throw CaseError(where + ": unknown parameter '" + path + "'" +
                     (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") +
                     " (`sandbridge params` lists them all)");
   }
-  const auto parts = split_path(path);
   for (std::size_t i = 0; i + 1 < parts.size(); ++i)
     prm_->enter_subsection(parts[i]);
   try {
@@ -162,6 +164,11 @@ void CaseReader::set_value(const std::string& path, const std::string& value,
 }
 
 void CaseReader::read_file(const std::string& path) {
+  // A folder opens as a stream that reads nothing, which would leave every parameter at its
+  // default and fail later on the empty Scene.
+  std::error_code error;
+  if (std::filesystem::is_directory(path, error))
+    throw CaseError("'" + path + "' is a folder, not a case file (.prm or .json)");
   std::ifstream probe(path);
   if (!probe)
     throw CaseError("cannot open case file '" + path + "'");
@@ -172,6 +179,15 @@ void CaseReader::read_file(const std::string& path) {
     read_prm(path);
 }
 
+namespace {
+// Editors on Windows start a UTF-8 file with a byte-order mark; it is no part of the first line.
+void skip_byte_order_mark(std::string& first_line) {
+  static const std::string bom = "\xEF\xBB\xBF";
+  if (first_line.compare(0, bom.size(), bom) == 0)
+    first_line.erase(0, bom.size());
+}
+}  // namespace
+
 void CaseReader::read_prm(const std::string& path) {
   std::ifstream in(path);
   std::vector<std::string> sections;
@@ -179,8 +195,13 @@ void CaseReader::read_prm(const std::string& path) {
   int line_number = 0;
   int first_line = 0;
   std::string pending;
+  // The line each parameter was set on: setting one twice in a file is a mistake (one of the
+  // two would be ignored), unlike a --set override of it.
+  std::map<std::string, int> set_on_line;
   while (std::getline(in, line)) {
     ++line_number;
+    if (line_number == 1)
+      skip_byte_order_mark(line);
     if (pending.empty())
       first_line = line_number;
     const auto comment = line.find('#');
@@ -229,7 +250,13 @@ void CaseReader::read_prm(const std::string& path) {
       std::string full;
       for (const auto& s : sections)
         full += s + "/";
-      set_value(full + name, value, where);
+      full += name;
+      const auto [earlier, first_time] = set_on_line.emplace(full, first_line);
+      if (!first_time)
+        throw CaseError(where + ": parameter '" + full + "' is set twice in " + path +
+                        ", on lines " + std::to_string(earlier->second) + " and " +
+                        std::to_string(first_line) + "; keep one");
+      set_value(full, value, where);
     } else {
       throw CaseError(where + ": expected 'subsection', 'set' or 'end', got '" + line + "'");
     }
@@ -241,8 +268,34 @@ void CaseReader::read_prm(const std::string& path) {
 void CaseReader::read_json(const std::string& path) {
   std::ifstream in(path);
   nlohmann::json document;
+  // nlohmann keeps the last of two equal keys in an object; a case file must not say a
+  // parameter twice, so the keys of each open object are collected while parsing.
+  std::vector<std::set<std::string>> keys_of_open_objects;
+  std::vector<std::string> key_path;
+  const auto refuse_duplicate_keys = [&](int depth, nlohmann::json::parse_event_t event,
+                                         nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start) {
+      keys_of_open_objects.emplace_back();
+    } else if (event == Event::object_end) {
+      keys_of_open_objects.pop_back();
+    } else if (event == Event::key) {
+      const std::string key = parsed.get<std::string>();
+      key_path.resize(static_cast<std::size_t>(std::max(depth - 1, 0)));
+      key_path.push_back(key);
+      if (!keys_of_open_objects.back().insert(key).second) {
+        std::string full;
+        for (const auto& k : key_path)
+          full += (full.empty() ? "" : "/") + k;
+        throw CaseError(path + ": parameter '" + full +
+                        "' is given twice in the same object; "
+                        "keep one");
+      }
+    }
+    return true;
+  };
   try {
-    document = nlohmann::json::parse(in);
+    document = nlohmann::json::parse(in, refuse_duplicate_keys);
   } catch (const nlohmann::json::parse_error& e) {
     throw CaseError(path + ": not valid JSON: " + e.what());
   }

@@ -301,6 +301,69 @@ TEST_F(Cli, BenchRecordsItsContactLoopAndRejectsAnUnknownOne) {
   }
 }
 
+// A byte-order mark, as editors on Windows write it, is no part of the first key.
+TEST_F(Cli, AByteOrderMarkAtTheStartOfACaseFileIsSkipped) {
+  const auto prm = write_case("bom.prm",
+                              "\xEF\xBB\xBFset Scene = risnes-analytic\n"
+                              "subsection Risnes profile\n  set Number of points = 7\nend\n");
+  const auto json = write_case("bom.json",
+                               "\xEF\xBB\xBF{\"Scene\": \"risnes-analytic\", \"Risnes profile\": "
+                               "{\"Number of points\": 9}}");
+  for (const auto& [path, points] : {std::pair{prm, 7}, std::pair{json, 9}}) {
+    const auto out = dir_ / fs::path(path).extension().string().substr(1);
+    const auto r = run_cli("run " + path + " --quiet --output " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << path << ": " << r.output;
+    const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_EQ(summary["scene"], "risnes-analytic") << path;
+    EXPECT_EQ(summary["parameters"]["Risnes profile"]["Number of points"], points) << path;
+  }
+}
+
+// One of two settings of a key would be ignored; which one is a guess the reader must not make.
+TEST_F(Cli, AParameterSetTwiceInOneFileIsRefused) {
+  const auto twice = write_case("twice.prm",
+                                "set Scene = risnes-analytic\nsubsection Rock\n"
+                                "  set Cohesion = 1e6\n\n  set Cohesion = 2e6\nend\n");
+  expect_rejected(run_cli("run " + twice),
+                  {"twice.prm:5", "parameter 'Rock/Cohesion' is set twice", "lines 3 and 5"});
+  // The same subsection opened again is the same key.
+  const auto reopened = write_case("reopened.prm",
+                                   "set Scene = risnes-analytic\nsubsection Rock\n"
+                                   "  set Cohesion = 1e6\nend\nsubsection Rock\n"
+                                   "  set Cohesion = 2e6\nend\n");
+  expect_rejected(run_cli("run " + reopened),
+                  {"reopened.prm:6", "'Rock/Cohesion' is set twice", "lines 3 and 6"});
+  const auto scenes = write_case("scenes.prm",
+                                 "set Scene = risnes-analytic\n"
+                                 "set Scene = fem-wellbore\n");
+  expect_rejected(run_cli("run " + scenes),
+                  {"scenes.prm:2", "parameter 'Scene' is set twice", "lines 1 and 2"});
+  const auto json = write_case("twice.json", R"({"Scene": "risnes-analytic",
+    "Rock": {"Cohesion": 1e6, "Cohesion": 2e6}})");
+  expect_rejected(run_cli("run " + json), {"twice.json", "'Rock/Cohesion' is given twice"});
+  // The same key name in two sections is two keys.
+  const auto sections = write_case("sections.json", R"({"Scene": "risnes-analytic",
+    "Rock": {"Friction angle": 46.5}, "Analytic reference": {"Friction angle": 46.5}})");
+  EXPECT_EQ(
+      run_cli("run " + sections + " --quiet --output " + (dir_ / "sections").string()).exit_code,
+      0);
+}
+
+// A --set override of a key the file sets is what overrides are for.
+TEST_F(Cli, AnOverrideOfAKeyTheFileSetsIsNotADuplicate) {
+  const auto out = dir_ / "override";
+  const auto r = run_cli("run " + demo() + " --quiet --output " + out.string() +
+                         " --set \"Risnes profile/Number of points=11\""
+                         " --set \"Risnes profile/Number of points=12\"");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(summary["parameters"]["Risnes profile"]["Number of points"], 12);
+}
+
+TEST_F(Cli, AFolderGivenAsTheCaseFileIsRefused) {
+  expect_rejected(run_cli("run " + dir_.string()),
+                  {"'" + dir_.string() + "' is a folder, not a case file"});
+}
 
 // A folder that cannot be made or written into is a mistake on the command line, not a failed
 // run. (Tests may run as root, who may write anywhere a file system allows: hence a file as a
