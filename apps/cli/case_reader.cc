@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cfloat>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -60,6 +62,18 @@ nlohmann::json handler_as_json(const dealii::ParameterHandler& prm) {
   std::ostringstream out;
   prm.print_parameters(out, dealii::ParameterHandler::OutputStyle::JSON);
   return nlohmann::json::parse(out.str());
+}
+
+// Whether a text reads as a nonzero real too small for a normal double (|x| < DBL_MIN): strtod
+// flags it with ERANGE although it holds a value, and the DEM's reader refuses what strtod
+// flags, so such a value is refused here once, for every scene, with the reason.
+bool is_subnormal_real(const std::string& text) {
+  if (text.empty())
+    return false;
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && errno == ERANGE && std::abs(value) < DBL_MIN;
 }
 
 }  // namespace
@@ -149,6 +163,12 @@ void CaseReader::set_value(const std::string& path, const std::string& value,
                     (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") +
                     " (`sandbridge params` lists them all)");
   }
+  if (entry->pattern.rfind("[Double", 0) == 0 && is_subnormal_real(value))
+    throw CaseError(where + ": parameter '" + path + "' = '" + value +
+                    "' is out of range: nonzero values of magnitude below 2.2e-308 (the "
+                    "smallest normal double) are not accepted; give 0 or a value of larger "
+                    "magnitude within " +
+                    entry->pattern);
   for (std::size_t i = 0; i + 1 < parts.size(); ++i)
     prm_->enter_subsection(parts[i]);
   try {

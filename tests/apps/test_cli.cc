@@ -365,6 +365,23 @@ TEST_F(Cli, AFolderGivenAsTheCaseFileIsRefused) {
                   {"'" + dir_.string() + "' is a folder, not a case file"});
 }
 
+// 1e-320 is a real number (a subnormal double); what is wrong with it is its size.
+TEST_F(Cli, ASubnormalRealIsOutOfRangeNotMalformed) {
+  const auto out = dir_ / "never";
+  const auto r =
+      run_cli("run " + demo() + " --output " + out.string() + " --set \"Rock/Cohesion=1e-320\"");
+  expect_rejected(r, {"parameter 'Rock/Cohesion' = '1e-320' is out of range", "2.2e-308"});
+  EXPECT_EQ(r.output.find("a real number"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  // The smallest normal double and zero are in range.
+  for (const char* value : {"2.3e-308", "0"})
+    EXPECT_EQ(run_cli("run " + demo() + " --quiet --overwrite --output " + out.string() +
+                      " --set \"Rock/Cohesion=" + value + "\"")
+                  .exit_code,
+              0)
+        << value;
+}
+
 // A folder that cannot be made or written into is a mistake on the command line, not a failed
 // run. (Tests may run as root, who may write anywhere a file system allows: hence a file as a
 // parent and /proc.)
