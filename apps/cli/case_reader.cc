@@ -64,6 +64,47 @@ nlohmann::json handler_as_json(const dealii::ParameterHandler& prm) {
   return nlohmann::json::parse(out.str());
 }
 
+// Keys that left the sections they were once set in. A case written for an older version sets
+// them where they no longer are; the edit-distance guess would point at an unrelated key of the
+// same section, so such a key is answered with where it went.
+struct MovedKey {
+  const char* old_name;
+  const char* new_path;
+  std::vector<const char*> old_sections;
+};
+
+const std::vector<MovedKey>& moved_keys() {
+  static const std::vector<const char*> rig_sections = {
+      "Sanding test",          "Calibration",  "Consolidation", "Oedometer",
+      "Undrained compression", "SDP triaxial", "Walls"};
+  static const std::vector<const char*> sdp_rig_sections = {"Oedometer", "Undrained compression",
+                                                            "SDP triaxial"};
+  static const std::vector<MovedKey> table = {
+      {"unbalanced force tolerance", "Equilibrium/unbalanced force tolerance", rig_sections},
+      {"stress tolerance", "Equilibrium/stress tolerance", rig_sections},
+      {"max equilibrium steps", "Equilibrium/max steps", rig_sections},
+      {"max steps", "Equilibrium/max steps", rig_sections},
+      {"servo max velocity", "Equilibrium/servo max velocity", rig_sections},
+      {"friction", "Contact/friction", sdp_rig_sections},
+  };
+  return table;
+}
+
+// Where an unknown key moved to, or "" when it is not one that moved.
+std::string moved_to(const std::vector<std::string>& parts) {
+  if (parts.size() < 2)
+    return "";
+  for (const auto& moved : moved_keys()) {
+    if (parts.back() != moved.old_name)
+      continue;
+    for (std::size_t i = 0; i + 1 < parts.size(); ++i)
+      for (const char* section : moved.old_sections)
+        if (parts[i] == section)
+          return moved.new_path;
+  }
+  return "";
+}
+
 // Whether a text reads as a nonzero real too small for a normal double (|x| < DBL_MIN): strtod
 // flags it with ERANGE although it holds a value, and the DEM's reader refuses what strtod
 // flags, so such a value is refused here once, for every scene, with the reason.
@@ -158,9 +199,12 @@ void CaseReader::set_value(const std::string& path, const std::string& value,
                                   [&](const DeclaredEntry& e) { return e.path == path; });
   const auto parts = split_path(path);
   if (entry == declared_.end()) {
+    const std::string moved = moved_to(parts);
     const std::string nearest = nearest_path(path);
-    throw CaseError(where + ": unknown parameter '" + path + "'" +
-                    (nearest.empty() ? "" : "; did you mean '" + nearest + "'?") +
+    const std::string hint = !moved.empty()     ? "; it moved to '" + moved + "'"
+                             : !nearest.empty() ? "; did you mean '" + nearest + "'?"
+                                                : "";
+    throw CaseError(where + ": unknown parameter '" + path + "'" + hint +
                     " (`sandbridge params` lists them all)");
   }
   if (entry->pattern.rfind("[Double", 0) == 0 && is_subnormal_real(value))

@@ -400,3 +400,33 @@ TEST_F(Cli, AnOutputFolderThatCannotBeWrittenIsBadInput) {
                     {"--output '" + read_only.string() + "' is not writable"});
   fs::permissions(read_only, fs::perms::owner_all);
 }
+
+// A case written before the equilibrium controls and the SDP rigs' friction moved is told where
+// they went, not given the nearest key of the old section.
+TEST_F(Cli, AKeyThatMovedIsAnsweredWithItsNewHome) {
+  const std::string sanding =
+      std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/twc-risnes/twc-risnes-small.prm";
+  const std::map<std::string, std::string> moved = {
+      {"Sanding test/max equilibrium steps=1000", "Equilibrium/max steps"},
+      {"Undrained compression/max steps=1000", "Equilibrium/max steps"},
+      {"Walls/servo max velocity=0.2", "Equilibrium/servo max velocity"},
+      {"Consolidation/stress tolerance=0.01", "Equilibrium/stress tolerance"},
+      {"Calibration/unbalanced force tolerance=0.01", "Equilibrium/unbalanced force tolerance"},
+      {"SDP triaxial/friction=0.3", "Contact/friction"},
+      {"Oedometer/friction=0.3", "Contact/friction"},
+  };
+  for (const auto& [assignment, new_home] : moved) {
+    const std::string path = assignment.substr(0, assignment.find('='));
+    const auto r = run_cli("run " + sanding + " --set \"" + assignment + "\"");
+    expect_rejected(r, {"unknown parameter '" + path + "'", "moved to '" + new_home + "'"});
+    EXPECT_EQ(r.output.find("did you mean"), std::string::npos) << r.output;
+  }
+  // In a case file too, with its line.
+  const auto path = write_case("moved.prm",
+                               "set Scene = sdp-oedometer\nsubsection Oedometer\n"
+                               "  set max equilibrium steps = 1000\nend\n");
+  expect_rejected(run_cli("run " + path), {"moved.prm:3", "moved to 'Equilibrium/max steps'"});
+  // A key of another name in an old section still gets the nearest one.
+  expect_rejected(run_cli("run " + sanding + " --set \"Sanding test/flwo=false\""),
+                  {"did you mean 'Sanding test/flow'"});
+}
