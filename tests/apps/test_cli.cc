@@ -300,3 +300,133 @@ TEST_F(Cli, BenchRecordsItsContactLoopAndRejectsAnUnknownOne) {
     EXPECT_GT(s["particle_steps_per_second"].get<double>(), 0.0);
   }
 }
+
+// A byte-order mark, as editors on Windows write it, is no part of the first key.
+TEST_F(Cli, AByteOrderMarkAtTheStartOfACaseFileIsSkipped) {
+  const auto prm = write_case("bom.prm",
+                              "\xEF\xBB\xBFset Scene = risnes-analytic\n"
+                              "subsection Risnes profile\n  set Number of points = 7\nend\n");
+  const auto json = write_case("bom.json",
+                               "\xEF\xBB\xBF{\"Scene\": \"risnes-analytic\", \"Risnes profile\": "
+                               "{\"Number of points\": 9}}");
+  for (const auto& [path, points] : {std::pair{prm, 7}, std::pair{json, 9}}) {
+    const auto out = dir_ / fs::path(path).extension().string().substr(1);
+    const auto r = run_cli("run " + path + " --quiet --output " + out.string());
+    ASSERT_EQ(r.exit_code, 0) << path << ": " << r.output;
+    const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+    EXPECT_EQ(summary["scene"], "risnes-analytic") << path;
+    EXPECT_EQ(summary["parameters"]["Risnes profile"]["Number of points"], points) << path;
+  }
+}
+
+// One of two settings of a key would be ignored; which one is a guess the reader must not make.
+TEST_F(Cli, AParameterSetTwiceInOneFileIsRefused) {
+  const auto twice = write_case("twice.prm",
+                                "set Scene = risnes-analytic\nsubsection Rock\n"
+                                "  set Cohesion = 1e6\n\n  set Cohesion = 2e6\nend\n");
+  expect_rejected(run_cli("run " + twice),
+                  {"twice.prm:5", "parameter 'Rock/Cohesion' is set twice", "lines 3 and 5"});
+  // The same subsection opened again is the same key.
+  const auto reopened = write_case("reopened.prm",
+                                   "set Scene = risnes-analytic\nsubsection Rock\n"
+                                   "  set Cohesion = 1e6\nend\nsubsection Rock\n"
+                                   "  set Cohesion = 2e6\nend\n");
+  expect_rejected(run_cli("run " + reopened),
+                  {"reopened.prm:6", "'Rock/Cohesion' is set twice", "lines 3 and 6"});
+  const auto scenes = write_case("scenes.prm",
+                                 "set Scene = risnes-analytic\n"
+                                 "set Scene = fem-wellbore\n");
+  expect_rejected(run_cli("run " + scenes),
+                  {"scenes.prm:2", "parameter 'Scene' is set twice", "lines 1 and 2"});
+  const auto json = write_case("twice.json", R"({"Scene": "risnes-analytic",
+    "Rock": {"Cohesion": 1e6, "Cohesion": 2e6}})");
+  expect_rejected(run_cli("run " + json), {"twice.json", "'Rock/Cohesion' is given twice"});
+  // The same key name in two sections is two keys.
+  const auto sections = write_case("sections.json", R"({"Scene": "risnes-analytic",
+    "Rock": {"Friction angle": 46.5}, "Analytic reference": {"Friction angle": 46.5}})");
+  EXPECT_EQ(
+      run_cli("run " + sections + " --quiet --output " + (dir_ / "sections").string()).exit_code,
+      0);
+}
+
+// A --set override of a key the file sets is what overrides are for.
+TEST_F(Cli, AnOverrideOfAKeyTheFileSetsIsNotADuplicate) {
+  const auto out = dir_ / "override";
+  const auto r = run_cli("run " + demo() + " --quiet --output " + out.string() +
+                         " --set \"Risnes profile/Number of points=11\""
+                         " --set \"Risnes profile/Number of points=12\"");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto summary = nlohmann::json::parse(slurp(out / "summary.json"));
+  EXPECT_EQ(summary["parameters"]["Risnes profile"]["Number of points"], 12);
+}
+
+TEST_F(Cli, AFolderGivenAsTheCaseFileIsRefused) {
+  expect_rejected(run_cli("run " + dir_.string()),
+                  {"'" + dir_.string() + "' is a folder, not a case file"});
+}
+
+// 1e-320 is a real number (a subnormal double); what is wrong with it is its size.
+TEST_F(Cli, ASubnormalRealIsOutOfRangeNotMalformed) {
+  const auto out = dir_ / "never";
+  const auto r =
+      run_cli("run " + demo() + " --output " + out.string() + " --set \"Rock/Cohesion=1e-320\"");
+  expect_rejected(r, {"parameter 'Rock/Cohesion' = '1e-320' is out of range", "2.2e-308"});
+  EXPECT_EQ(r.output.find("a real number"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  // The smallest normal double and zero are in range.
+  for (const char* value : {"2.3e-308", "0"})
+    EXPECT_EQ(run_cli("run " + demo() + " --quiet --overwrite --output " + out.string() +
+                      " --set \"Rock/Cohesion=" + value + "\"")
+                  .exit_code,
+              0)
+        << value;
+}
+
+// A folder that cannot be made or written into is a mistake on the command line, not a failed
+// run. (Tests may run as root, who may write anywhere a file system allows: hence a file as a
+// parent and /proc.)
+TEST_F(Cli, AnOutputFolderThatCannotBeWrittenIsBadInput) {
+  const auto file = write_case("plain-file", "not a folder\n");
+  for (const std::string& output :
+       {file + "/x", std::string("/proc/sandbridge-x"), std::string("/proc/self/sandbridge-x")})
+    expect_rejected(run_cli("run " + demo() + " --quiet --output " + output),
+                    {"--output '" + output + "'"});
+  // A folder without write permission (which root ignores).
+  const fs::path read_only = dir_ / "read-only";
+  fs::create_directories(read_only);
+  fs::permissions(read_only, fs::perms::owner_read | fs::perms::owner_exec);
+  if (::geteuid() != 0)
+    expect_rejected(run_cli("run " + demo() + " --quiet --output " + read_only.string()),
+                    {"--output '" + read_only.string() + "' is not writable"});
+  fs::permissions(read_only, fs::perms::owner_all);
+}
+
+// A case written before the equilibrium controls and the SDP rigs' friction moved is told where
+// they went, not given the nearest key of the old section.
+TEST_F(Cli, AKeyThatMovedIsAnsweredWithItsNewHome) {
+  const std::string sanding =
+      std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/twc-risnes/twc-risnes-small.prm";
+  const std::map<std::string, std::string> moved = {
+      {"Sanding test/max equilibrium steps=1000", "Equilibrium/max steps"},
+      {"Undrained compression/max steps=1000", "Equilibrium/max steps"},
+      {"Walls/servo max velocity=0.2", "Equilibrium/servo max velocity"},
+      {"Consolidation/stress tolerance=0.01", "Equilibrium/stress tolerance"},
+      {"Calibration/unbalanced force tolerance=0.01", "Equilibrium/unbalanced force tolerance"},
+      {"SDP triaxial/friction=0.3", "Contact/friction"},
+      {"Oedometer/friction=0.3", "Contact/friction"},
+  };
+  for (const auto& [assignment, new_home] : moved) {
+    const std::string path = assignment.substr(0, assignment.find('='));
+    const auto r = run_cli("run " + sanding + " --set \"" + assignment + "\"");
+    expect_rejected(r, {"unknown parameter '" + path + "'", "moved to '" + new_home + "'"});
+    EXPECT_EQ(r.output.find("did you mean"), std::string::npos) << r.output;
+  }
+  // In a case file too, with its line.
+  const auto path = write_case("moved.prm",
+                               "set Scene = sdp-oedometer\nsubsection Oedometer\n"
+                               "  set max equilibrium steps = 1000\nend\n");
+  expect_rejected(run_cli("run " + path), {"moved.prm:3", "moved to 'Equilibrium/max steps'"});
+  // A key of another name in an old section still gets the nearest one.
+  expect_rejected(run_cli("run " + sanding + " --set \"Sanding test/flwo=false\""),
+                  {"did you mean 'Sanding test/flow'"});
+}
