@@ -104,10 +104,10 @@ struct SolverParameters {
   double time_step = 1.0;  ///< s
   unsigned int n_time_steps = 1;
   bool undrained_initial_step = true;  ///< transient: start with the instantaneous response
-  /// direct: sparse LU (UMFPACK). iterative: flexible GMRES preconditioned by the block upper
-  /// triangular [A B; 0 S] with one algebraic multigrid cycle (Trilinos ML) on A, the elastic
-  /// block (rigid body modes as near null space), and one on S, the fixed-stress approximation
-  /// (1/M + alpha^2/K_s) M_p + dt (k/mu) L_p of the Schur complement.
+  /// direct: sparse LU (MUMPS through Trilinos Amesos). iterative: flexible GMRES preconditioned by
+  /// the block upper triangular [A B; 0 S] with one algebraic multigrid cycle (Trilinos ML) on A,
+  /// the elastic block (rigid body modes as near null space), and one on S, the fixed-stress
+  /// approximation (1/M + alpha^2/K_s) M_p + dt (k/mu) L_p of the Schur complement.
   LinearSolver linear_solver = LinearSolver::direct;
   double linear_tolerance = 1e-10;    ///< relative residual, iterative solver
   double nonlinear_tolerance = 1e-8;  ///< relative change of the iterate, plasticity only

@@ -1,5 +1,7 @@
 #include "dem/core/simulation.h"
 
+#include "dem/core/assert.h"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -342,6 +344,8 @@ std::vector<Vec3> Simulation::interaction_forces(const std::vector<std::size_t>&
       throw std::invalid_argument(
           "Simulation::interaction_forces: particle " + std::to_string(i) +
           " was not a band particle (flag_band) at the last force evaluation");
+    SANDBRIDGE_ASSERT(band_interaction_forces_.size() == band_indices_.size(),
+                      "one recorded band force per band particle");
     forces.push_back(
         band_interaction_forces_[static_cast<std::size_t>(it - band_indices_.begin())]);
   }

@@ -1,5 +1,7 @@
 #include "dem/spf/seepage.h"
 
+#include "dem/core/assert.h"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -34,6 +36,7 @@ void SeepageCoupling::apply(dem::ParticleSystem& ps, double /*time*/, double /*d
   for (long li = 0; li < nl; ++li) {
     const std::size_t i = static_cast<std::size_t>(li);
     const std::uint32_t id = ps.id[i];
+    SANDBRIDGE_ASSERT(id < applied_.size(), "the seepage record covers every particle id");
     const dem::Vec3 f = ps.is_removed(i)
                             ? dem::Vec3{}
                             : seepage_force(grid, p, ps.position(i), ps.radius[i], method_);
