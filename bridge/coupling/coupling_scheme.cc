@@ -94,7 +94,10 @@ class DivergenceMonitor {
         largest_exchange_ = e;
       }
     }
-    growth_streak_ = (iterations_ > 1 && largest_ > previous_largest_) ? growth_streak_ + 1 : 0;
+    const bool grew = iterations_ > 1 && largest_ > previous_largest_;
+    if (grew && growth_streak_ == 0)
+      streak_start_ = previous_largest_;
+    growth_streak_ = grew ? growth_streak_ + 1 : 0;
     if (iterations_ == 1)
       first_largest_ = largest_;
     previous_largest_ = largest_;
@@ -104,8 +107,10 @@ class DivergenceMonitor {
   std::string reason() const {
     if (!std::isfinite(largest_))
       return "is not finite";
-    if (growth_streak_ >= parameters_.divergence_growth_count)
-      return "grew " + std::to_string(growth_streak_) + " iterations in a row";
+    if (growth_streak_ >= parameters_.divergence_growth_count &&
+        largest_ >= parameters_.divergence_streak_factor * streak_start_)
+      return "grew " + std::to_string(growth_streak_) + " iterations in a row, by a factor " +
+             format(largest_ / streak_start_);
     if (first_largest_ > 0.0 && largest_ > parameters_.divergence_factor * first_largest_)
       return "exceeds its first iteration's value by more than the divergence factor " +
              format(parameters_.divergence_factor);
@@ -125,6 +130,7 @@ class DivergenceMonitor {
   double previous_largest_ = 0.0;
   std::size_t largest_exchange_ = 0;
   unsigned int growth_streak_ = 0;
+  double streak_start_ = 0.0;  ///< the largest residual just before the current streak
 };
 
 std::string direction_text(const Exchange& exchange, const std::string& first,
@@ -166,6 +172,8 @@ void SchemeParameters::check() const {
   require(divergence_growth_count >= 1, "divergence_growth_count", divergence_growth_count,
           "it must be at least 1");
   require(divergence_factor > 1.0, "divergence_factor", divergence_factor,
+          "it must be greater than 1");
+  require(divergence_streak_factor > 1.0, "divergence_streak_factor", divergence_streak_factor,
           "it must be greater than 1");
   require(aitken_omega_min > 0.0, "aitken_omega_min", aitken_omega_min, "it must be positive");
   require(aitken_omega_max >= aitken_omega_min && std::isfinite(aitken_omega_max),

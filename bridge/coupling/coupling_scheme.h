@@ -54,8 +54,13 @@ struct SchemeParameters {
   /// Iterations per window at most (>= 1); 1 makes the scheme explicit (staggered).
   unsigned int max_iterations = 50;
   /// The scheme throws CouplingDiverged when the largest residual has grown this many
-  /// iterations in a row (>= 1).
+  /// iterations in a row (>= 1) and by at least divergence_streak_factor over them ...
   unsigned int divergence_growth_count = 3;
+  /// ... (> 1): a diverging iteration grows geometrically (by |1 - omega (1 + S_near/S_far)| per
+  /// iteration), while the residual of a DEM near field that has reached its noise floor wobbles
+  /// by some per cent up and down, which is stagnation (the iteration cap reports it as not
+  /// converged), not divergence.
+  double divergence_streak_factor = 2.0;
   /// ... or when it exceeds its value of the window's first iteration by this factor (> 1).
   double divergence_factor = 1e3;
   /// Range the Aitken factor is clamped to (0 < min <= max). A factor at or below zero would stall

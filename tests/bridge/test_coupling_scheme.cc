@@ -249,6 +249,46 @@ TEST(CouplingScheme, UnrelaxedIterationDivergesWhenTheNearFieldIsStiffer) {
   }
 }
 
+/// "Near field" at its noise floor: writes a scripted force in each advance, whatever it reads.
+class ScriptedNearField : public Participant {
+ public:
+  explicit ScriptedNearField(std::vector<double> forces) : forces_(std::move(forces)) {}
+  std::string name() const override { return "noisy near field"; }
+  std::vector<FieldInfo> written_fields() const override { return {{kForce, 1, 1}}; }
+  std::vector<FieldInfo> read_fields() const override { return {{kDisplacement, 1, 1}}; }
+  void initialize() override {}
+  void advance(double) override { force_ = forces_.at(calls_++); }
+  std::vector<double> field(const std::string&) const override { return {force_}; }
+  void set_field(const std::string&, const std::vector<double>&) override {}
+
+ private:
+  std::vector<double> forces_;
+  std::size_t calls_ = 0;
+  double force_ = 0.0;
+};
+
+// Unrelaxed (omega = 1), the force residual of iteration k is |f_k - f_(k-1)|: here 2, 1, 0.5,
+// 0.25, then a wobble that grows 0.3, 0.33, 0.36, 0.4, 0.44, 0.48 (six in a row, by 1.92 in
+// all). That is a plateau, not divergence: the window ends at the cap, not converged.
+TEST(CouplingScheme, AResidualWobblingOnItsNoiseFloorIsNotDivergence) {
+  ElasticFarField far({{kFarStiffness}}, {kLoad});
+  ScriptedNearField near({2.0, 3.0, 2.5, 2.75, 2.45, 2.78, 2.42, 2.82, 2.38, 2.86});
+  SchemeParameters parameters = fixed_relaxation(1.0, 10);
+  CouplingScheme scheme(far, near, spring_exchanges(1e-6), parameters);
+  scheme.initialize();
+  WindowReport report;
+  ASSERT_NO_THROW(report = scheme.advance_window(1.0));
+  EXPECT_FALSE(report.converged);
+  EXPECT_EQ(report.iterations, 10u);
+  // With a streak factor below the wobble's growth the same history is divergence.
+  ElasticFarField far_again({{kFarStiffness}}, {kLoad});
+  ScriptedNearField near_again({2.0, 3.0, 2.5, 2.75, 2.45, 2.78, 2.42, 2.82, 2.38, 2.86});
+  parameters.divergence_streak_factor = 1.3;
+  CouplingScheme strict(far_again, near_again, spring_exchanges(1e-6), parameters);
+  strict.initialize();
+  EXPECT_THROW(strict.advance_window(1.0), CouplingDiverged);
+}
+
 TEST(CouplingScheme, DivergenceFactorAndNonFiniteResidualsThrow) {
   SchemeParameters parameters = fixed_relaxation(1.0);
   parameters.divergence_growth_count = 100;
