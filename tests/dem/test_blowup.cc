@@ -13,6 +13,7 @@
 
 #include "dem/core/simulation.h"
 #include "dem/packing/box_sample.h"
+#include "test_helpers.h"
 
 namespace sandbridge::dem {
 namespace {
@@ -25,24 +26,9 @@ double sphere_mass(double r) {
 }
 
 // n^3 spheres on a simple cubic lattice of spacing a in a periodic box, with random velocities
-// of 1 cm/s (as tests/dem/test_threads.cc, without the jitter when `jitter` is 0).
+// of 1 cm/s (test_helpers.h; without the jitter when `jitter` is 0).
 void lattice(Simulation& sim, int n, double a, double jitter, std::uint64_t seed) {
-  sim.domain().set({0, 0, 0}, {n * a, n * a, n * a}, {true, true, true});
-  sim.contact().contact_modulus = 1.4e7 / (2.0 * kR);  // contact kn = 1.4e7 N/m
-  sim.contact().friction = 0.5;
-  sim.contact().restitution = 0.5;
-  sim.integration().local_damping = 0.0;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        const auto p = sim.add_particle(
-            {(i + 0.5) * a + jitter * kR * u(rng), (j + 0.5) * a + jitter * kR * u(rng),
-             (k + 0.5) * a + jitter * kR * u(rng)},
-            kR, kDensity);
-        sim.particles().set_velocity(p, {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)});
-      }
+  testing::periodic_lattice(sim, n, kR, a, jitter, seed);
 }
 
 struct LatticeRun {

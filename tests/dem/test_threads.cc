@@ -8,32 +8,17 @@
 #include <set>
 
 #include "dem/core/simulation.h"
+#include "test_helpers.h"
 
 namespace sandbridge::dem {
 namespace {
 
 constexpr double kR = 0.5e-3;
 
-// n^3 spheres on a jittered simple cubic lattice in a periodic box, slightly overlapping, with
-// random velocities.
+// n^3 spheres on a jittered simple cubic lattice in a periodic box, slightly overlapping (0.1 %
+// on the lattice), with random velocities.
 void lattice(Simulation& sim, int n, std::uint64_t seed) {
-  const double a = 1.998 * kR;  // 0.1 % overlap on the lattice
-  sim.domain().set({0, 0, 0}, {n * a, n * a, n * a}, {true, true, true});
-  sim.contact().contact_modulus = 1.4e7 / (2.0 * kR);  // contact kn = 1.4e7 N/m
-  sim.contact().friction = 0.5;
-  sim.contact().restitution = 0.5;
-  sim.integration().local_damping = 0.0;
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) {
-        const auto p = sim.add_particle(
-            {(i + 0.5) * a + 0.002 * kR * u(rng), (j + 0.5) * a + 0.002 * kR * u(rng),
-             (k + 0.5) * a + 0.002 * kR * u(rng)},
-            kR, 2650);
-        sim.particles().set_velocity(p, {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)});
-      }
+  testing::periodic_lattice(sim, n, kR, 1.998 * kR, 0.002, seed);
 }
 
 /// Bonds on about 30 % of the contacts, weak enough that some break within the run.
