@@ -6,6 +6,7 @@ add_library(sandbridge_dem
   core/simulation.cc
   core/state_checkpoint.cc
   core/prescribed_displacement.cc
+  core/memory_estimate.cc
   contact/contact_law.cc
   contact/parallel_bond.cc
   neighbor/neighbor_list.cc

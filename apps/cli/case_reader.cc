@@ -225,6 +225,24 @@ void CaseReader::set_value(const std::string& path, const std::string& value,
   }
   for (std::size_t i = 0; i + 1 < parts.size(); ++i)
     prm_->leave_subsection();
+  sources_[path] = where;
+}
+
+std::string CaseReader::source_of(const std::string& parameter) const {
+  if (const auto exact = sources_.find(parameter); exact != sources_.end())
+    return exact->second;
+  if (parameter.find('/') != std::string::npos)
+    return "";
+  std::string found;
+  for (const auto& [path, where] : sources_) {
+    const auto slash = path.rfind('/');
+    if (slash != std::string::npos && path.compare(slash + 1, std::string::npos, parameter) == 0) {
+      if (!found.empty())
+        return "";  // ambiguous: several sections have this key
+      found = where;
+    }
+  }
+  return found;
 }
 
 void CaseReader::read_file(const std::string& path) {

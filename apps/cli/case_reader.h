@@ -4,6 +4,7 @@
 // the file, the line, the parameter, the value and what is allowed, and an unknown key can be
 // answered with the nearest valid one.
 
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -49,6 +50,12 @@ class CaseReader {
   /// The parameter set as used, as a .prm file.
   std::string values_as_prm() const;
 
+  /// Where a parameter's value came from: "FILE:LINE" (or "FILE: KEY" for JSON) or
+  /// "--set 'Path=value'", the last that set it; "" when it keeps its default. `parameter` is a
+  /// path ("Sample/seed") or, as some checks name it, a bare key ("seed"), which is found when
+  /// exactly one parameter of that key was set.
+  std::string source_of(const std::string& parameter) const;
+
   /// The declared path nearest to a mistyped one (edit distance), or "" when none is close.
   std::string nearest_path(const std::string& path) const;
   /// Likewise for a subsection path ("Section/Subsection").
@@ -61,6 +68,7 @@ class CaseReader {
 
   std::unique_ptr<dealii::ParameterHandler> prm_;
   std::vector<DeclaredEntry> declared_;
+  std::map<std::string, std::string> sources_;  ///< path -> where it was last set
 };
 
 /// Edit distance (insertions, deletions, substitutions), case-insensitive.

@@ -22,6 +22,7 @@
 #include "bridge/run/run_context.h"
 #include "bridge/run/stop_request.h"
 #include "bridge/scenes/scene.h"
+#include "dem/core/parameters.h"
 #include "dem/io/checkpoint_file.h"
 #include "git_revision.h"
 
@@ -258,6 +259,19 @@ std::string first_difference(const std::string& a, const std::string& b) {
   }
 }
 
+// Where the value an input error names was set: the case file's line or the --set override, so
+// that an override is not blamed on the file; the case file when the error names no parameter
+// that was set (a default, or a quantity derived from several).
+std::string source_of_error(const CaseReader& reader, const RunOptions& options,
+                            const std::invalid_argument& error) {
+  if (const auto* input = dynamic_cast<const dem::InputError*>(&error)) {
+    const std::string source = reader.source_of(input->parameter());
+    if (!source.empty())
+      return source;
+  }
+  return options.case_file;
+}
+
 // The checkpoint an interrupted run continues from, after checking that the run can be
 // continued: parameters.prm present and unchanged, a checkpoint there, written by this version.
 /// Whether the summary.json of an output folder records a run that failed or was stopped by a
@@ -364,7 +378,8 @@ int run_command(const Arguments& args) {
     std::cerr << "sandbridge run: error: " << e.what() << "\n";
     return 2;
   } catch (const std::invalid_argument& e) {
-    std::cerr << "sandbridge run: error: " << options.case_file << ": " << e.what() << "\n";
+    std::cerr << "sandbridge run: error: " << source_of_error(reader, options, e) << ": "
+              << e.what() << "\n";
     return 2;
   }
 
@@ -420,8 +435,9 @@ int run_command(const Arguments& args) {
     context.set_phase("checking the results");
     context.check_results_are_finite();
   } catch (const std::invalid_argument& e) {
-    context.log(std::string("error: ") + e.what());
-    std::cerr << "sandbridge run: error: " << options.case_file << ": " << e.what() << "\n";
+    context.log_to_file(std::string("error: ") + e.what());
+    std::cerr << "sandbridge run: error: " << source_of_error(reader, options, e) << ": "
+              << e.what() << "\n";
     record_failure(e.what());
     return 2;
   } catch (const bridge::StopRequested& e) {
@@ -433,14 +449,14 @@ int run_command(const Arguments& args) {
     }
     return 128 + e.signal();
   } catch (const dem::CheckpointError& e) {
-    context.log(std::string("error: ") + e.what());
+    context.log_to_file(std::string("error: ") + e.what());
     std::cerr << "sandbridge run: error: " << e.what() << "\n";
     // A checkpoint refused on resuming leaves the interrupted run as it was, resumable.
     if (!resuming)
       record_failure(e.what());
     return 1;
   } catch (const std::exception& e) {
-    context.log(std::string("error: the run failed: ") + e.what());
+    context.log_to_file(std::string("error: the run failed: ") + e.what());
     std::cerr << "sandbridge run: error: the run failed in phase '" << context.phase()
               << "': " << e.what() << "\n";
     record_failure(e.what());

@@ -78,12 +78,16 @@ double RunContext::elapsed_seconds() const {
 }
 
 void RunContext::log(const std::string& message) {
+  log_to_file(message);
+  if (!quiet_)
+    std::cout << message << std::endl;
+}
+
+void RunContext::log_to_file(const std::string& message) {
   char stamp[32];
   std::snprintf(stamp, sizeof stamp, "[%9.3f s] ", elapsed_seconds());
   log_stream_ << stamp << message << "\n";
   log_stream_.flush();
-  if (!quiet_)
-    std::cout << message << std::endl;
 }
 
 Progress RunContext::progress(const std::string& label, const std::string& unit, long total) {

@@ -67,6 +67,9 @@ class RunContext {
   const std::filesystem::path& resume_checkpoint() const { return resume_checkpoint_; }
 
   void log(const std::string& message);
+  /// Writes to log.txt only: for a message the caller gives on standard error itself, so that the
+  /// terminal shows it once.
+  void log_to_file(const std::string& message);
   Progress progress(const std::string& label, const std::string& unit, long total);
   PhaseTimer& timer() { return timer_; }
   /// Key results for summary.json, e.g. results()["plastic_radius_m"] = 0.0105.

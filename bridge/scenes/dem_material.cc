@@ -38,6 +38,11 @@ void DemMaterial::parse_parameters(const dealii::ParameterHandler& const_prm) {
   neighbors.parse_parameters(values);
   packing.parse_parameters(values);
   bond.parse_parameters(values);
+  // The grains start at a fraction of their size while the packing grows them (Packing/initial
+  // size fraction), and a fixed time step must already suit them then.
+  dem::check_time_step_for_grains(integration, contact,
+                                  packing.initial_size_fraction * packing.sizes.smallest_radius(),
+                                  packing.density);
   auto& prm = const_cast<dealii::ParameterHandler&>(const_prm);  // getters are non-const
   prm.enter_subsection("Bonding");
   bond_modulus = prm.get_double("bond modulus");

@@ -82,7 +82,9 @@ ConsolidationScene read_consolidation(const dealii::ParameterHandler& prm) {
 }
 
 void check_consolidation(const dealii::ParameterHandler& prm) {
-  read_consolidation(prm);
+  const ConsolidationScene s = read_consolidation(prm);
+  dem::check_time_step_for_grains(s.integration, s.contact, s.box.sample.radius_min,
+                                  s.box.sample.density);
 }
 
 enum class ConsolidationPhase : std::int64_t { consolidation = 0, hold = 1, done = 2 };

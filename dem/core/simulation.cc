@@ -474,6 +474,28 @@ double rayleigh_time_step(double radius, double mass, double shear_modulus, doub
 
 }  // namespace
 
+double single_grain_time_step(const ContactParameters& contact, double radius, double density) {
+  const double mass = density * 4.0 / 3.0 * M_PI * radius * radius * radius;
+  if (contact.law == ContactLaw::linear)
+    return std::sqrt(mass / particle_stiffness_from_modulus(radius, contact.contact_modulus));
+  const double nu = contact.poisson_ratio;
+  return rayleigh_time_step(radius, mass, contact.young_modulus / (2.0 * (1.0 + nu)), nu);
+}
+
+void check_time_step_for_grains(const IntegrationParameters& integration,
+                                const ContactParameters& contact, double smallest_radius,
+                                double density) {
+  if (!(integration.time_step > 0.0))
+    return;
+  const double bound = single_grain_time_step(contact, smallest_radius, density);
+  if (integration.time_step > bound)
+    throw InputError("Integration/time step", dem::format_number(integration.time_step),
+                     "at most the critical time step, which for the smallest grain (radius " +
+                         dem::format_number(smallest_radius) + " m) alone is already " +
+                         dem::format_number(bound) +
+                         " s (sqrt(m/k), thesis Eq. 3.21); 0 takes the safety factor of it");
+}
+
 double Simulation::critical_time_step() const {
   // Sum of the stiffnesses acting on each particle (contacts in overlap or just touching, walls,
   // bonds; the larger of kn and ks per contact), or, under the linear law, its own stiffness

@@ -102,6 +102,20 @@ struct IntegrationParameters {
   Vec3 gravity{0.0, 0.0, 0.0};  ///< m/s^2
 };
 
+/// An upper bound of Simulation::critical_time_step() for any sample that holds a grain of this
+/// radius and density, known before the sample exists: the grain alone (its own linear-law
+/// stiffness k = 4 R E_c, Eq. 4.31, or its Rayleigh time step under Hertz-Mindlin). Contacts,
+/// walls, bonds and water elements only add stiffness, so the critical step of the sample is at
+/// most this; both bounds grow with the radius, so the smallest grain gives the tightest.
+double single_grain_time_step(const ContactParameters& contact, double radius, double density);
+
+/// Throws InputError naming "Integration/time step" when a fixed time step (> 0) exceeds
+/// single_grain_time_step of the smallest grain: such a run could only be refused once its sample
+/// is built, so it is refused before any work. The exact check runs again at Simulation::setup.
+void check_time_step_for_grains(const IntegrationParameters& integration,
+                                const ContactParameters& contact, double smallest_radius,
+                                double density);
+
 /// Energy book-keeping (J), when enabled. Kinetic energy at the integer time from the product of
 /// the two half-step velocities, which the central-difference scheme conserves.
 struct EnergyBudget {

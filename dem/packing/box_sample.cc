@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "dem/core/memory_estimate.h"
 #include "dem/core/parameters.h"
 #include "dem/core/simulation.h"
 
@@ -49,6 +50,7 @@ void BoxConsolidationParameters::parse_parameters(const ParameterValues& v_in) {
                      ">= Sample/radius min");
   if (!(2.0 * sample.radius_max < l))
     throw InputError("Sample/box size", std::to_string(l), "larger than the largest diameter");
+  check_box_sample(sample, "Sample/number of particles");
   v.leave_subsection();
   v.enter_subsection("Walls");
   wall_stiffness = v.get_real("stiffness");
@@ -60,13 +62,40 @@ void BoxConsolidationParameters::parse_parameters(const ParameterValues& v_in) {
   equilibrium.parse_parameters(v_in);
 }
 
-void add_random_spheres_in_box(Simulation& sim, const BoxSampleRequest& q) {
+double expected_solid_fraction(const BoxSampleRequest& q) {
+  // E[r^3] of a radius uniform on [a, b]: (b^4 - a^4) / (4 (b - a)), or a^3 when a = b.
+  const double a = q.radius_min, b = q.radius_max;
+  const double mean_r3 = b > a ? (b * b * b * b - a * a * a * a) / (4.0 * (b - a)) : a * a * a;
+  const Vec3 L = q.upper - q.lower;
+  return static_cast<double>(q.n_particles) * 4.0 / 3.0 * M_PI * mean_r3 / (L.x * L.y * L.z);
+}
+
+void check_box_sample(const BoxSampleRequest& q, const std::string& count_parameter) {
   if (!(q.radius_min > 0.0 && q.radius_max >= q.radius_min))
     throw InputError("radius range",
                      std::to_string(q.radius_min) + " .. " + std::to_string(q.radius_max),
                      "0 < min <= max");
+  const double fraction = expected_solid_fraction(q);
+  if (fraction > kRandomCloseSolidFraction) {
+    char b[160];
+    std::snprintf(b, sizeof b,
+                  "a count whose grains fill at most %.2f of the box (random close packing; "
+                  "random placement jams near 0.38): these fill %.3g",
+                  kRandomCloseSolidFraction, fraction);
+    throw InputError(count_parameter, std::to_string(q.n_particles), b);
+  }
+  require_memory_for_particles(count_parameter, std::to_string(q.n_particles),
+                               static_cast<double>(q.n_particles));
+}
+
+void add_random_spheres_in_box(Simulation& sim, const BoxSampleRequest& q) {
+  check_box_sample(q, "number of particles");
   const Vec3 L = q.upper - q.lower;
-  const double cell = 2.0 * q.radius_max;
+  // Cells at least one diameter wide, so that an overlap can only be with a grain of the 27
+  // cells around; and about one cell a grain, so that the grid grows with the grains and not
+  // with the box (a 1 m box of 500 grains of 1 mm would otherwise ask for 1e9 cells).
+  const double cell =
+      std::max(2.0 * q.radius_max, std::cbrt(L.x * L.y * L.z / static_cast<double>(q.n_particles)));
   const int nx = std::max(1, static_cast<int>(L.x / cell)),
             ny = std::max(1, static_cast<int>(L.y / cell)),
             nz = std::max(1, static_cast<int>(L.z / cell));

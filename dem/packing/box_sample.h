@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 
 #include "dem/core/parameters.h"
 #include "dem/core/vec3.h"
@@ -36,6 +37,20 @@ struct BoxConsolidationParameters {
   /// box built in code keeps its slower servo of 0.2 m/s.
   EquilibriumParameters equilibrium{0.01, 0.01, 200000, 0.2};
 };
+
+/// Solid fraction that the random close packing of spheres reaches (about 0.64, Scott & Kilgour
+/// 1969); random sequential placement without overlap jams well below it (0.38 for equal spheres,
+/// Torquato, Uche & Stillinger 2006), so a request above it can never be placed.
+constexpr double kRandomCloseSolidFraction = 0.64;
+
+/// Solid fraction the request's grains would fill in the box, from the mean of r^3 of the
+/// uniform radius distribution.
+double expected_solid_fraction(const BoxSampleRequest& request);
+
+/// Throws InputError before any work when the request cannot be placed: a radius range that is
+/// not one, more grain volume than random close packing holds (count_parameter named), or more
+/// grains than the available memory holds (memory_estimate.h).
+void check_box_sample(const BoxSampleRequest& request, const std::string& count_parameter);
 
 /// Adds n non-overlapping spheres inside the box; throws InputError naming the fraction reached
 /// when they do not fit.

@@ -5,6 +5,7 @@
 #include <random>
 #include <vector>
 
+#include "dem/core/memory_estimate.h"
 #include "dem/core/scoped_friction.h"
 #include "dem/core/simulation.h"
 #include "dem/measure/measurement.h"
@@ -220,6 +221,16 @@ void RadiusExpansionParameters::parse_parameters(const ParameterValues& v_in) {
   vessel.check(sizes.largest_radius());
   if (!(target_porosity > 0.0 && target_porosity < 1.0))
     throw InputError("Packing/target porosity", format_number(target_porosity), "in (0, 1)");
+  sizes.check("Packing/");
+  // The vessel's size is what sets the count (through the porosity and the grain sizes).
+  const bool box = vessel.shape == VesselShape::box;
+  require_memory_for_particles(box ? "Packing/box size x" : "Packing/outer radius",
+                               format_number(box ? vessel.upper.x : vessel.outer_radius),
+                               expected_particle_count());
+}
+
+double RadiusExpansionParameters::expected_particle_count() const {
+  return (1.0 - target_porosity) * vessel.volume() / sizes.mean_grain_volume();
 }
 
 void scale_radii(Simulation& sim, double factor) {

@@ -48,6 +48,9 @@ struct RadiusExpansionParameters {
   /// Declares the "Packing" subsection (vessel, size distribution, target porosity, expansion).
   static void declare_parameters(ParameterSchema& schema);
   void parse_parameters(const ParameterValues& values);
+  /// Grains the packing will hold: the solid volume of the target porosity over the mean grain
+  /// volume of the size distribution.
+  double expected_particle_count() const;
 
   Vessel vessel;
   SizeDistribution sizes = SizeDistribution::uniform(0.4e-3, 1.3e-3);

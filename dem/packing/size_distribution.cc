@@ -103,6 +103,22 @@ double SizeDistribution::sample_radius(std::mt19937_64& rng) const {
   return 0.5 * (a + (b - a) * u(rng));
 }
 
+double SizeDistribution::mean_grain_volume() const {
+  // <d^3> of diameters uniform in [a, b]: (b^4 - a^4) / (4 (b - a)); a grain's volume pi d^3 / 6.
+  const auto mean_cube = [](double a, double b) {
+    return b > a ? (b * b * b * b - a * a * a * a) / (4.0 * (b - a)) : a * a * a;
+  };
+  if (table_.empty())
+    return M_PI / 6.0 * mean_cube(2.0 * radius_min_, 2.0 * radius_max_);
+  double mean = 0.0, below = 0.0;
+  for (std::size_t k = 0; k < interval_probability_.size(); ++k) {
+    mean += (interval_probability_[k] - below) * M_PI / 6.0 *
+            mean_cube(table_[k].first, table_[k + 1].first);
+    below = interval_probability_[k];
+  }
+  return mean;
+}
+
 double SizeDistribution::smallest_radius() const {
   return radius_min_;
 }

@@ -32,6 +32,9 @@ class SizeDistribution {
   double sample_radius(std::mt19937_64& rng) const;
   double smallest_radius() const;
   double largest_radius() const;
+  /// Mean volume of a drawn grain (m^3): the expected number of grains of a solid volume V is
+  /// V over it.
+  double mean_grain_volume() const;
   /// Mass fraction (equivalently solid-volume fraction) of grains with diameter below d.
   double cumulative_mass_fraction(double diameter) const;
   bool is_table() const { return !table_.empty(); }

@@ -8,6 +8,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -261,6 +262,50 @@ TEST_F(Cli, PhysicallyImpossibleValuesAreRejectedBeforeAnyWork) {
         fragments);
     EXPECT_FALSE(fs::exists(out)) << assignment << ": output written before the check";
   }
+}
+
+TEST_F(Cli, SampleChecksRunBeforeTheOutputFolderAndNameWhereTheValueWasSet) {
+  const std::string box =
+      std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/dem-box-consolidation/dem-box-consolidation.prm";
+  const auto out = dir_ / "never";
+  // A time step above the smallest grain's own critical step: refused before the sample is
+  // built, blamed on the override that set it.
+  expect_rejected(
+      run_cli("run " + box + " --output " + out.string() + " --set 'Integration/time step=1e-3'"),
+      {"--set 'Integration/time step=1e-3': parameter 'Integration/time step' = '0.001'",
+       "critical time step"});
+  EXPECT_FALSE(fs::exists(out));
+  // The same value in the file is blamed on its line.
+  std::ifstream in(box);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string prm = text.str();
+  const auto at = prm.find("set time step = 0");
+  ASSERT_NE(at, std::string::npos);
+  prm.replace(at, std::string("set time step = 0").size(), "set time step = 1e-3");
+  const int line = 1 + static_cast<int>(std::count(prm.begin(), prm.begin() + at, '\n'));
+  const std::string file = write_case("box.prm", prm);
+  expect_rejected(run_cli("run " + file + " --output " + out.string()),
+                  {file + ":" + std::to_string(line) + ": parameter 'Integration/time step'"});
+  EXPECT_FALSE(fs::exists(out));
+  // Grains that no packing holds (took 44 s to refuse) and grains no memory holds (a box that
+  // fits them): both at once, before any output.
+  const auto start = std::chrono::steady_clock::now();
+  expect_rejected(run_cli("run " + box + " --output " + out.string() +
+                          " --set 'Sample/number of particles=1000000'"),
+                  {"'Sample/number of particles' = '1000000'", "random close packing"});
+  expect_rejected(
+      run_cli("run " + box + " --output " + out.string() +
+              " --set 'Sample/box size=3' --set 'Sample/number of particles=100000000'"),
+      {"'Sample/number of particles' = '100000000'", "fits in memory", "GB"});
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
+  EXPECT_FALSE(fs::exists(out));
+  // A radius-expansion vessel of a billion grains names the size that makes it so.
+  expect_rejected(run_cli("run " + std::string(SANDBRIDGE_SOURCE_DIR) +
+                          "/cases/twc-risnes/twc-risnes-small.prm --output " + out.string() +
+                          " --set 'Packing/outer radius=2' --set 'Packing/height=2'"),
+                  {"--set 'Packing/outer radius=2'", "fits in memory"});
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST_F(Cli, SceneMustBeNamedAndKnown) {

@@ -2,7 +2,9 @@
 // bonding and drilling.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include <algorithm>
 #include <functional>
 
 #include <cmath>
@@ -10,6 +12,7 @@
 #include <random>
 
 #include "dem/contact/parallel_bond.h"
+#include "dem/core/memory_estimate.h"
 #include "dem/core/simulation.h"
 #include "dem/packing/box_sample.h"
 #include "dem/packing/drilling.h"
@@ -76,6 +79,120 @@ TEST(SizeDistribution, UniformRadiiFollowTheVolumeLaw) {
       below += r * r * r;
   }
   EXPECT_NEAR(below / total, d.cumulative_mass_fraction(1.8e-3), 0.005);
+}
+
+TEST(SizeDistribution, MeanGrainVolumeIsTheMeanOfTheDraws) {
+  const SizeDistribution uniform = SizeDistribution::uniform(0.4e-3, 1.3e-3);
+  const SizeDistribution table =
+      SizeDistribution::table({{0.8e-3, 0.0}, {1.6e-3, 0.3}, {2.6e-3, 1.0}});
+  for (const SizeDistribution* d : {&uniform, &table}) {
+    std::mt19937_64 rng(11);
+    double sum = 0.0;
+    const int n = 200000;
+    for (int k = 0; k < n; ++k) {
+      const double r = d->sample_radius(rng);
+      sum += 4.0 / 3.0 * M_PI * r * r * r;
+    }
+    // r^3 spreads by about 70 % of its mean: the mean of 200,000 draws by about 0.2 %.
+    EXPECT_NEAR(sum / n / d->mean_grain_volume(), 1.0, 0.01) << d->is_table();
+  }
+}
+
+TEST(RadiusExpansion, ExpectedGrainCountIsTheCountThePackingDraws) {
+  RadiusExpansionParameters q;
+  q.vessel.outer_radius = 0.01;
+  q.vessel.height = 0.01;
+  q.sizes = SizeDistribution::uniform(0.4e-3, 0.8e-3);
+  q.target_porosity = 0.4;
+  Simulation sim;
+  sim.contact().contact_modulus = 1e8;
+  q.expansion_stages = 1;
+  q.steps_per_stage = 1;
+  q.max_equilibrium_steps = 1;
+  const PackingResult packed = pack_by_radius_expansion(sim, q);
+  // About 2,000 grains: their count scatters by a few percent around the expectation.
+  EXPECT_NEAR(static_cast<double>(packed.n_particles) / q.expected_particle_count(), 1.0, 0.05);
+}
+
+TEST(BoxSample, TheGridGrowsWithTheGrainsNotWithTheBox) {
+  // 500 grains of 1 mm in a 1 m box: a grid of cells one diameter wide would hold 1e9 cells
+  // (24 GB of empty lists); sized by the grains it holds about 500.
+  rusage before{};
+  getrusage(RUSAGE_SELF, &before);
+  Simulation sim;
+  BoxSampleRequest q;
+  q.lower = {0, 0, 0};
+  q.upper = {1, 1, 1};
+  q.n_particles = 500;
+  q.radius_min = 0.4e-3;
+  q.radius_max = 0.5e-3;
+  add_random_spheres_in_box(sim, q);
+  rusage after{};
+  getrusage(RUSAGE_SELF, &after);
+  EXPECT_EQ(sim.particles().size(), 500u);
+  EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 50 * 1024) << "kB of peak memory added";
+  double solid = 0.0;
+  for (std::size_t i = 0; i < sim.particles().size(); ++i)
+    solid += 4.0 / 3.0 * M_PI * std::pow(sim.particles().radius[i], 3);
+  EXPECT_NEAR(solid / expected_solid_fraction(q), 1.0, 0.05) << "m^3 against the expectation";
+}
+
+TEST(BoxSample, ACountNoPackingHoldsOrNoMemoryHoldsIsRefusedAtOnce) {
+  BoxSampleRequest q;
+  q.upper = {9e-3, 9e-3, 9e-3};
+  q.radius_min = 0.4e-3;
+  q.radius_max = 0.5e-3;
+  q.n_particles = 1000000;  // 530 times the box
+  try {
+    check_box_sample(q, "Sample/number of particles");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.parameter(), "Sample/number of particles");
+    EXPECT_NE(std::string(e.what()).find("random close packing"), std::string::npos) << e.what();
+  }
+  // Room enough, but 1e11 grains of 2 kB are 200 TB.
+  q.upper = {100, 100, 100};
+  q.n_particles = 100000000000ull;
+  try {
+    check_box_sample(q, "Sample/number of particles");
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("fits in memory"), std::string::npos) << e.what();
+  }
+  EXPECT_GT(estimated_dem_bytes(1e11), available_memory_bytes());
+}
+
+TEST(TimeStep, TheSmallestGrainAloneBoundsTheCriticalStepOfAnySample) {
+  for (const ContactLaw law : {ContactLaw::linear, ContactLaw::hertz_mindlin}) {
+    Simulation sim;
+    sim.contact().law = law;
+    sim.contact().contact_modulus = 5e8;
+    sim.contact().young_modulus = 7e10;
+    BoxSampleRequest q;
+    q.upper = {6e-3, 6e-3, 6e-3};
+    q.n_particles = 150;
+    q.radius_min = 0.4e-3;
+    q.radius_max = 0.5e-3;
+    add_random_spheres_in_box(sim, q);
+    add_box_walls(sim, q.lower, q.upper, 1e6, 0.0);
+    sim.setup();
+    const auto& radius = sim.particles().radius;
+    const double smallest = *std::min_element(radius.begin(), radius.end());
+    const double bound = single_grain_time_step(sim.contact(), smallest, q.density);
+    EXPECT_LE(sim.critical_time_step(), bound * (1.0 + 1e-12));
+    // Under the linear law contacts and walls add at most a few springs to a grain's own.
+    if (law == ContactLaw::linear) {
+      EXPECT_GT(sim.critical_time_step(), 0.2 * bound);
+    }
+    // The check takes the smallest radius the distribution allows, which no drawn grain undercuts.
+    IntegrationParameters integration;
+    integration.time_step = 1.01 * single_grain_time_step(sim.contact(), q.radius_min, q.density);
+    EXPECT_THROW(check_time_step_for_grains(integration, sim.contact(), q.radius_min, q.density),
+                 InputError);
+    integration.time_step = 0.99 * single_grain_time_step(sim.contact(), q.radius_min, q.density);
+    EXPECT_NO_THROW(
+        check_time_step_for_grains(integration, sim.contact(), q.radius_min, q.density));
+  }
 }
 
 TEST(SizeDistribution, BadTablesAreRefusedWithTheParameterNamed) {
