@@ -420,6 +420,23 @@ Voigt strain_voigt(const SymmetricTensor<2, dim>& e) {
   return v;
 }
 
+/// a : D : b for strains in Voigt order (tensor shear components): the shear entries count twice
+/// in the double contraction a : (D b).
+double voigt_contract(const Voigt& a, const VoigtMatrix& d, const Voigt& b) {
+  double out = 0.0;
+  for (int k = 0; k < 6; ++k) {
+    if (a[k] == 0.0) {
+      continue;
+    }
+    double db = 0.0;
+    for (int l = 0; l < 6; ++l) {
+      db += d[k][l] * b[l];
+    }
+    out += (k < 3 ? 1.0 : 2.0) * a[k] * db;
+  }
+  return out;
+}
+
 /// Compression-positive Voigt arrays (xx yy zz xy xz yz): total and effective (sigma - alpha p).
 void to_voigt(const StressState& st, double p, double alpha, std::array<double, 6>& total,
               std::array<double, 6>& effective) {
@@ -520,6 +537,11 @@ struct BiotSolver<dim>::Impl {
   unsigned int n_q_cell = 0;
   std::vector<Voigt> tau_committed, tau_iter;
   unsigned int last_iterations = 0;
+  /// Newton: displacement residual norms of the last solve (last_nonlinear_residuals).
+  std::vector<double> last_residuals;
+  /// assemble(): the consistent tangent as the matrix and the right-hand side of the Newton
+  /// step, instead of the elastic matrix and the initial-stress right-hand side.
+  bool newton_assembly = false;
   mutable std::unique_ptr<GridTools::Cache<dim>> cache;
 
   explicit Impl(BiotParameters p) : prm(std::move(p)) {}
@@ -532,6 +554,8 @@ struct BiotSolver<dim>::Impl {
   void solve_linear();
   void initialize_elasticity_amg();
   void step(double c_storage, double c_coupling, double c_flow);
+  void step_fixed_point(double c_storage, double c_coupling, double c_flow);
+  void step_newton(double c_storage, double c_coupling, double c_flow);
   /// This rank's locally owned cell that contains x and the reference coordinates of x in it, or
   /// an end iterator when the point is not in a cell this rank owns.
   std::pair<typename DoFHandler<dim>::active_cell_iterator, Point<dim>> locate(
@@ -753,7 +777,10 @@ template <int dim>
 void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double c_flow) {
   const auto t0 = std::chrono::steady_clock::now();
   const std::array<double, 3> key{{c_storage, c_coupling, c_flow}};
-  const bool assemble_matrix = !factorized || key != matrix_key;
+  const bool plastic = prm.material.plasticity;
+  const bool newton = plastic && newton_assembly;
+  // The tangent changes with the iterate: Newton assembles (and factorises) every iteration.
+  const bool assemble_matrix = !factorized || key != matrix_key || newton;
   const bool iterative = prm.solver.linear_solver == LinearSolver::iterative;
   if (assemble_matrix) {
     matrix = 0.0;
@@ -789,7 +816,7 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
   }
   const double fluid_source = prm.sources.fluid_source;
   std::vector<SymmetricTensor<2, dim>> eps_now(n_q);
-  const bool plastic = prm.material.plasticity;
+  std::vector<Voigt> eps_voigt(dofs_per_cell);
   const MohrCoulombProperties mc = mohr_coulomb_properties(prm.material);
   const Voigt s0_eff = effective_in_situ(prm.material, prm.initial);
   PoroelasticCoefficients coef;
@@ -816,30 +843,59 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
       fe_values[u_ex].get_function_symmetric_gradients(solution, eps_now);
     }
     for (unsigned int q = 0; q < n_q; ++q) {
-      // Plasticity (initial-stress iteration): the plastic stress tau = C : eps_p of the current
-      // iterate enters the right-hand side; the matrix stays elastic.
+      // Plasticity. Initial-stress iteration: the plastic stress tau = C : eps_p of the current
+      // iterate enters the right-hand side; the matrix stays elastic. Newton: the skeleton's
+      // stress sigma'(eps) = return(trial) is linearised about the iterate eps_k,
+      //   sigma'(eps) ~ sigma'(eps_k) + D (eps - eps_k),  D = d sigma' / d eps (consistent),
+      // so the matrix takes D and the right-hand side the stress
+      //   tau_N = D eps_k + sigma'_0 - sigma'(eps_k)
+      // in place of tau (with D = C, tau_N = tau: an elastic point enters both alike).
       SymmetricTensor<2, dim> tau_q;
+      bool tangent_q = false;
+      VoigtMatrix tangent{};
       if (plastic) {
         const std::size_t idx = cell->active_cell_index() * n_q + q;
-        const Voigt trial_total = elastic_trial(s0_eff, strain_voigt<dim>(eps_now[q]),
-                                                coef.lame_lambda[q], coef.shear_modulus[q]);
+        const Voigt eps_k = strain_voigt<dim>(eps_now[q]);
+        const Voigt trial_total =
+            elastic_trial(s0_eff, eps_k, coef.lame_lambda[q], coef.shear_modulus[q]);
         Voigt trial = trial_total;
         for (int c = 0; c < 6; ++c) {
           trial[c] -= tau_committed[idx][c];
         }
-        bool yielded = false;
-        const Voigt ret = mohr_coulomb_return(trial, mc, yielded);
+        Voigt ret;
+        if (newton) {
+          const MohrCoulombResult r = mohr_coulomb_return_with_tangent(trial, mc);
+          ret = r.stress;
+          tangent_q = r.type != MohrCoulombReturnType::elastic;
+          if (tangent_q) {
+            tangent = mohr_coulomb_algorithmic_tangent(r.dstress_dtrial, coef.lame_lambda[q],
+                                                       coef.shear_modulus[q]);
+          }
+        } else {
+          bool yielded = false;
+          ret = mohr_coulomb_return(trial, mc, yielded);
+        }
         Voigt& tau = tau_iter[idx];
         for (int c = 0; c < 6; ++c) {
           tau[c] = trial_total[c] - ret[c];
         }
-        tau_q[0][0] = tau[0];
-        tau_q[1][1] = tau[1];
-        tau_q[0][1] = tau[3];
+        Voigt rhs_stress = tau;
+        if (tangent_q) {
+          for (int k = 0; k < 6; ++k) {
+            double d_eps = 0.0;
+            for (int l = 0; l < 6; ++l) {
+              d_eps += tangent[k][l] * eps_k[l];
+            }
+            rhs_stress[k] = d_eps + s0_eff[k] - ret[k];
+          }
+        }
+        tau_q[0][0] = rhs_stress[0];
+        tau_q[1][1] = rhs_stress[1];
+        tau_q[0][1] = rhs_stress[3];
         if (dim == 3) {
-          tau_q[dim - 1][dim - 1] = tau[2];
-          tau_q[0][dim - 1] = tau[4];
-          tau_q[1][dim - 1] = tau[5];
+          tau_q[dim - 1][dim - 1] = rhs_stress[2];
+          tau_q[0][dim - 1] = rhs_stress[4];
+          tau_q[1][dim - 1] = rhs_stress[5];
         }
       }
       for (unsigned int k = 0; k < dofs_per_cell; ++k) {
@@ -848,6 +904,9 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
         phi_p[k] = fe_values[p_ex].value(k, q);
         phi_u[k] = fe_values[u_ex].value(k, q);
         grad_p[k] = fe_values[p_ex].gradient(k, q);
+        if (tangent_q) {
+          eps_voigt[k] = strain_voigt<dim>(eps[k]);
+        }
       }
       const double lambda = coef.lame_lambda[q];
       const double two_g = 2.0 * coef.shear_modulus[q];
@@ -862,10 +921,12 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
         for (unsigned int j = 0; j < dofs_per_cell; ++j) {
           // The mass balance enters with a positive pressure block (its sign flipped), so that
           // the Schur complement and its fixed-stress approximation are positive definite.
-          cell_matrix(i, j) += (two_g * (eps[i] * eps[j]) + lambda * div[i] * div[j] -
-                                alpha * div[i] * phi_p[j] + coupling * phi_p[i] * div[j] +
-                                storage * phi_p[i] * phi_p[j] + flow * (grad_p[i] * grad_p[j])) *
-                               jxw;
+          const double skeleton = tangent_q ? voigt_contract(eps_voigt[i], tangent, eps_voigt[j])
+                                            : two_g * (eps[i] * eps[j]) + lambda * div[i] * div[j];
+          cell_matrix(i, j) +=
+              (skeleton - alpha * div[i] * phi_p[j] + coupling * phi_p[i] * div[j] +
+               storage * phi_p[i] * phi_p[j] + flow * (grad_p[i] * grad_p[j])) *
+              jxw;
         }
         if (iterative && assemble_matrix) {
           // Fixed-stress Schur complement: storage plus alpha^2/(lambda + 2G/dim).
@@ -1097,8 +1158,19 @@ void BiotSolver<dim>::Impl::step(double c_storage, double c_coupling, double c_f
     last_iterations = 1;
     return;
   }
+  last_residuals.clear();
+  if (prm.solver.nonlinear_solver == NonlinearSolver::newton) {
+    step_newton(c_storage, c_coupling, c_flow);
+  } else {
+    step_fixed_point(c_storage, c_coupling, c_flow);
+  }
+}
+
+template <int dim>
+void BiotSolver<dim>::Impl::step_fixed_point(double c_storage, double c_coupling, double c_flow) {
   // Fixed-point (initial stress) iteration with Aitken relaxation on the displacement block.
   // Sums over the displacement entries run over this rank's share and are added over ranks.
+  newton_assembly = false;
   const std::size_t n_u_owned = owned_blocks[0].n_elements();
   const TrilinosVector start(owned_solution);
   TrilinosVector x(owned_solution), r(owned_solution), r_prev(owned_solution);
@@ -1145,8 +1217,77 @@ void BiotSolver<dim>::Impl::step(double c_storage, double c_coupling, double c_f
       return;
     }
   }
-  throw std::runtime_error("FEM: Mohr-Coulomb iteration did not converge in " +
-                           std::to_string(s.max_nonlinear_iterations) + " iterations");
+  throw NonlinearSolveError("FEM: the Mohr-Coulomb fixed-point iteration did not converge in " +
+                            std::to_string(s.max_nonlinear_iterations) +
+                            " iterations (Maximum nonlinear iterations)");
+}
+
+template <int dim>
+void BiotSolver<dim>::Impl::step_newton(double c_storage, double c_coupling, double c_flow) {
+  // Newton on the global residual r(x) = b - A(x): assemble() at the iterate x gives the tangent
+  // J(x) and the right-hand side b_N = b - A(x) + J(x) x, so r = b_N - J x, and solving
+  // J y = b_N gives the next iterate y (inhomogeneous constraints applied as in the linear
+  // solves). Norms over the displacement rows that no constraint fixes; the pressure rows are
+  // linear and are met by every solve.
+  const std::size_t n_u_owned = owned_blocks[0].n_elements();
+  const auto& s = prm.solver;
+  // A residual this small relative to the right-hand side is at the rounding level of the
+  // direct solver, or within the iterative solver's tolerance: it cannot be reduced further.
+  const double floor_factor =
+      s.linear_solver == LinearSolver::direct ? 1e-11 : 10.0 * s.linear_tolerance;
+  // A residual that grows by this factor over the first one is divergence, not the transient
+  // growth of a Newton step that changes the active set.
+  const double divergence_factor = 1e6;
+  TrilinosVector x(owned_solution), r(owned_solution), b(owned_solution);
+  double r0 = 0.0;
+  newton_assembly = true;
+  for (unsigned int it = 0;; ++it) {
+    solution = x;
+    assemble(c_storage, c_coupling, c_flow);
+    matrix.vmult(r, x);
+    r.sadd(-1.0, 1.0, rhs);
+    b = rhs;
+    constraints.set_zero(r);
+    constraints.set_zero(b);
+    std::vector<double> sums(2, 0.0);  // |r_u|^2, |b_u|^2
+    const double* rv = local_values(r);
+    const double* bv = local_values(b);
+    for (std::size_t i = 0; i < n_u_owned; ++i) {
+      sums[0] += rv[i] * rv[i];
+      sums[1] += bv[i] * bv[i];
+    }
+    Utilities::MPI::sum(sums, comm, sums);
+    const double norm = std::sqrt(sums[0]), force = std::sqrt(sums[1]);
+    if (it == 0) {
+      r0 = norm;
+    }
+    last_residuals.push_back(norm);
+    last_iterations = it;
+    if (norm <= s.nonlinear_tolerance * r0 || norm <= floor_factor * force) {
+      // assemble() at x has left the plastic stress of the accepted iterate in tau_iter.
+      newton_assembly = false;
+      owned_solution = x;
+      solution = x;
+      tau_committed = tau_iter;
+      return;
+    }
+    std::ostringstream state;
+    state << "displacement residual " << r0 << " at the start, " << norm << " after " << it
+          << " Newton iterations, tolerance " << s.nonlinear_tolerance << " relative";
+    if (!std::isfinite(norm) || norm > divergence_factor * r0) {
+      newton_assembly = false;
+      throw NonlinearSolveError("FEM: the Mohr-Coulomb Newton iteration diverged (" + state.str() +
+                                ")");
+    }
+    if (it == s.max_nonlinear_iterations) {
+      newton_assembly = false;
+      throw NonlinearSolveError("FEM: the Mohr-Coulomb Newton iteration did not converge in " +
+                                std::to_string(s.max_nonlinear_iterations) +
+                                " iterations (Maximum nonlinear iterations; " + state.str() + ")");
+    }
+    solve_linear();
+    x = owned_solution;
+  }
 }
 
 template <int dim>
@@ -1668,6 +1809,56 @@ void BiotSolver<dim>::run() {
 }
 
 template <int dim>
+LoadPathStatistics BiotSolver<dim>::solve_load_path(
+    const std::function<BoundaryConditions(double)>& loading, unsigned int n_steps,
+    bool undrained) {
+  if (n_steps == 0) {
+    throw std::invalid_argument("BiotSolver::solve_load_path: n_steps must be at least 1");
+  }
+  const double nominal = 1.0 / n_steps;
+  const double min_fraction = impl_->prm.solver.min_load_step_fraction;
+  LoadPathStatistics stats;
+  double level = 0.0, size = nominal;
+  // Levels are compared with a margin of rounding: the last increment ends at exactly 1.
+  while (level < 1.0 - 1e-12) {
+    const double target = std::min(1.0, level + size);
+    const BiotState saved = save_state();
+    set_boundary_conditions(loading(target));
+    try {
+      if (undrained) {
+        solve_undrained();
+      } else {
+        solve_steady();
+      }
+    } catch (const NonlinearSolveError& e) {
+      stats.nonlinear_iterations += last_nonlinear_iterations();
+      stats.linear_iterations += last_statistics().linear_iterations;
+      restore_state(saved);
+      const double fraction = (target - level) / nominal;
+      if (0.5 * fraction < min_fraction * (1.0 - 1e-12)) {
+        std::ostringstream msg;
+        msg << "FEM: the loading stops at load level " << level
+            << " (0: the initial state, 1: the final loading): the increment to " << target << ", "
+            << fraction
+            << " of a load step, failed, and Minimum load step fraction = " << min_fraction
+            << " allows no smaller one. " << e.what();
+        throw NonlinearSolveError(msg.str());
+      }
+      ++stats.cuts;
+      size = 0.5 * (target - level);
+      continue;
+    }
+    stats.nonlinear_iterations += last_nonlinear_iterations();
+    stats.linear_iterations += last_statistics().linear_iterations;
+    ++stats.increments;
+    stats.smallest_increment = std::min(stats.smallest_increment, (target - level) / nominal);
+    level = target;
+    size = std::min(nominal, 2.0 * size);
+  }
+  return stats;
+}
+
+template <int dim>
 double BiotSolver<dim>::time() const {
   return impl_->time;
 }
@@ -2080,6 +2271,11 @@ void BiotSolver<dim>::plastic_points(std::vector<std::array<double, 3>>& points,
 template <int dim>
 unsigned int BiotSolver<dim>::last_nonlinear_iterations() const {
   return impl_->last_iterations;
+}
+
+template <int dim>
+std::vector<double> BiotSolver<dim>::last_nonlinear_residuals() const {
+  return impl_->last_residuals;
 }
 
 template <int dim>

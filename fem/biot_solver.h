@@ -11,7 +11,9 @@
 // This header keeps deal.II out (pimpl), so that bridge/ and apps/ stay light to compile.
 
 #include <array>
+#include <functional>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -60,6 +62,22 @@ struct SolveStatistics {
   double solve_seconds = 0.0;             ///< factorisation or preconditioner set-up included
   unsigned int linear_iterations = 0;     ///< Krylov iterations (0 for the direct solver)
   unsigned int nonlinear_iterations = 0;  ///< 1 when elastic
+};
+
+/// A plastic solve that did not converge within the iteration cap, or diverged. The solver then
+/// holds the last iterate, not an equilibrium: restore a saved state before solving on.
+class NonlinearSolveError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Work of solve_load_path.
+struct LoadPathStatistics {
+  unsigned int increments = 0;            ///< converged increments
+  unsigned int cuts = 0;                  ///< failed increments, each retried at half the size
+  unsigned int nonlinear_iterations = 0;  ///< over all increments, failed ones included
+  unsigned int linear_iterations = 0;     ///< Krylov iterations (0 for the direct solver)
+  double smallest_increment = 1.0;        ///< smallest converged increment / (1 / n_steps)
 };
 
 template <int dim>
@@ -114,6 +132,17 @@ class BiotSolver {
   void advance(double dt);
   /// Runs parameters().solver: steady, or undrained step then n_time_steps of time_step.
   void run();
+  /// A loading path in increments: loading(s) gives the boundary conditions at load level s,
+  /// from the current state (s = 0) to the final loading (s = 1), in n_steps equal increments,
+  /// each solved drained (solve_steady) or undrained (solve_undrained). An increment whose
+  /// plastic solve fails (NonlinearSolveError) is undone (save_state / restore_state) and
+  /// retried at half its size, while that stays at least
+  /// parameters().solver.min_load_step_fraction of 1/n_steps; after a converged increment the
+  /// size doubles again, up to 1/n_steps. When no smaller increment is allowed, throws
+  /// NonlinearSolveError naming the load level reached and the one that failed; the solver is
+  /// left at the last converged level.
+  LoadPathStatistics solve_load_path(const std::function<BoundaryConditions(double)>& loading,
+                                     unsigned int n_steps, bool undrained);
 
   double time() const;
   std::size_t n_dofs() const;
@@ -152,8 +181,11 @@ class BiotSolver {
   /// Quadrature points and their equivalent plastic strain |eps_p| (plasticity only, else empty).
   void plastic_points(std::vector<std::array<double, 3>>& points,
                       std::vector<double>& plastic_strain) const;
-  /// Iterations of the last solve (1 when elastic).
+  /// Iterations of the last solve (1 when elastic): Newton steps, or fixed-point iterations.
   unsigned int last_nonlinear_iterations() const;
+  /// Newton (plasticity): the l2 norm of the displacement rows of the residual (N/m in 2D, N in
+  /// 3D) before each Newton step of the last solve and at its end; empty otherwise.
+  std::vector<double> last_nonlinear_residuals() const;
   SolveStatistics last_statistics() const;
 
   /// VTU of displacement, pressure, total and effective stress (compression positive): the

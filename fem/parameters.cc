@@ -359,12 +359,41 @@ void SolverParameters::declare_parameters(dealii::ParameterHandler& prm) {
                     "approximation of the pressure Schur complement.");
   prm.declare_entry("Linear tolerance", "1e-10", Double(0.),
                     "Iterative solver: relative residual at which FGMRES stops. Units: 1.");
-  prm.declare_entry("Nonlinear tolerance", "1e-8", Double(0.),
-                    "Plasticity: iterations stop when the relative change of the solution falls "
-                    "below this. Units: 1.");
-  prm.declare_entry("Maximum nonlinear iterations", "2000", Integer(1, 1000000),
-                    "Plasticity: iteration limit per solve; exceeding it is an error. Units: 1.");
+  declare_plasticity_entries(prm);
   prm.leave_subsection();
+}
+
+void SolverParameters::declare_plasticity_entries(dealii::ParameterHandler& prm) {
+  using dealii::Patterns::Double;
+  using dealii::Patterns::Integer;
+  using dealii::Patterns::Selection;
+  prm.declare_entry("Nonlinear solver", "Newton", Selection("Newton|fixed point"),
+                    "Plasticity: Newton on the global residual with the consistent tangent of "
+                    "the Mohr-Coulomb return mapping, or the initial-stress (fixed-point) "
+                    "iteration with the elastic matrix and Aitken relaxation, which converges "
+                    "linearly and needs a cap in the thousands.");
+  prm.declare_entry("Nonlinear tolerance", "1e-8", Double(1e-14, 1e-2),
+                    "Plasticity: Newton stops when the displacement residual has fallen by this "
+                    "factor from its value at the start of the load increment (or to the linear "
+                    "solver's rounding level); the fixed point when the relative change of the "
+                    "solution falls below this. Units: 1.");
+  prm.declare_entry("Maximum nonlinear iterations", "50", Integer(1, 1000000),
+                    "Plasticity: iteration limit per load increment; an increment that reaches "
+                    "it or diverges is cut (Minimum load step fraction). Units: 1.");
+  prm.declare_entry("Minimum load step fraction", "1e-3", Double(1e-9, 1.),
+                    "Plasticity: a load increment that fails is halved and retried while it stays "
+                    "at least this fraction of one load step; below it the run stops, naming "
+                    "the load level. 1: no cutting. Units: 1.");
+}
+
+void SolverParameters::parse_plasticity_entries(const dealii::ParameterHandler& prm) {
+  auto& p = const_cast<dealii::ParameterHandler&>(prm);
+  nonlinear_solver = p.get("Nonlinear solver") == "fixed point" ? NonlinearSolver::fixed_point
+                                                                : NonlinearSolver::newton;
+  nonlinear_tolerance = p.get_double("Nonlinear tolerance");
+  max_nonlinear_iterations =
+      static_cast<unsigned int>(p.get_integer("Maximum nonlinear iterations"));
+  min_load_step_fraction = p.get_double("Minimum load step fraction");
 }
 
 void SolverParameters::parse_parameters(const dealii::ParameterHandler& prm) {
@@ -378,9 +407,7 @@ void SolverParameters::parse_parameters(const dealii::ParameterHandler& prm) {
   linear_solver =
       p.get("Linear solver") == "iterative" ? LinearSolver::iterative : LinearSolver::direct;
   linear_tolerance = p.get_double("Linear tolerance");
-  nonlinear_tolerance = p.get_double("Nonlinear tolerance");
-  max_nonlinear_iterations =
-      static_cast<unsigned int>(p.get_integer("Maximum nonlinear iterations"));
+  parse_plasticity_entries(p);
   p.leave_subsection();
   check();
 }
@@ -390,8 +417,17 @@ void SolverParameters::check() const {
           "the time step must be positive");
   require(linear_tolerance > 0.0, "FEM solver/Linear tolerance", to_string(linear_tolerance),
           "the tolerance must be positive");
-  require(nonlinear_tolerance > 0.0, "FEM solver/Nonlinear tolerance",
-          to_string(nonlinear_tolerance), "the tolerance must be positive");
+  check_plasticity("FEM solver");
+}
+
+void SolverParameters::check_plasticity(const std::string& section) const {
+  require(nonlinear_tolerance > 0.0 && nonlinear_tolerance < 1.0, section + "/Nonlinear tolerance",
+          to_string(nonlinear_tolerance), "a tolerance in (0, 1)");
+  require(max_nonlinear_iterations >= 1, section + "/Maximum nonlinear iterations",
+          std::to_string(max_nonlinear_iterations), "at least 1");
+  require(min_load_step_fraction > 0.0 && min_load_step_fraction <= 1.0,
+          section + "/Minimum load step fraction", to_string(min_load_step_fraction),
+          "a fraction in (0, 1]");
 }
 
 // ---- Initial state --------------------------------------------------------------------------

@@ -97,6 +97,9 @@ struct MaterialParameters {
 enum class Element { taylor_hood, equal_order };
 enum class Mode { steady, transient };
 enum class LinearSolver { direct, iterative };
+/// Plasticity: Newton on the global residual with the consistent tangent of the return mapping,
+/// or the initial-stress (fixed-point) iteration with the elastic matrix and Aitken relaxation.
+enum class NonlinearSolver { newton, fixed_point };
 
 struct SolverParameters {
   Element element = Element::taylor_hood;
@@ -109,13 +112,27 @@ struct SolverParameters {
   /// the elastic block (rigid body modes as near null space), and one on S, the fixed-stress
   /// approximation (1/M + alpha^2/K_s) M_p + dt (k/mu) L_p of the Schur complement.
   LinearSolver linear_solver = LinearSolver::direct;
-  double linear_tolerance = 1e-10;    ///< relative residual, iterative solver
-  double nonlinear_tolerance = 1e-8;  ///< relative change of the iterate, plasticity only
-  unsigned int max_nonlinear_iterations = 2000;
+  double linear_tolerance = 1e-10;  ///< relative residual, iterative solver
+  NonlinearSolver nonlinear_solver = NonlinearSolver::newton;  ///< plasticity only
+  /// Plasticity. Newton: the displacement residual relative to the one at the start of the
+  /// solve; fixed point: the relative change of the iterate.
+  double nonlinear_tolerance = 1e-8;
+  /// Plasticity: iterations per solve (per load increment); more is a NonlinearSolveError.
+  unsigned int max_nonlinear_iterations = 50;
+  /// BiotSolver::solve_load_path: smallest increment, as a fraction of one load step, to which a
+  /// failed increment is cut by halving; in (0, 1].
+  double min_load_step_fraction = 1e-3;
 
   static void declare_parameters(dealii::ParameterHandler& prm);
   void parse_parameters(const dealii::ParameterHandler& prm);
   void check() const;
+  /// The four plasticity entries (Nonlinear solver, Nonlinear tolerance, Maximum nonlinear
+  /// iterations, Minimum load step fraction) in the current subsection: in "FEM solver" here,
+  /// and in a scene's own subsection.
+  static void declare_plasticity_entries(dealii::ParameterHandler& prm);
+  void parse_plasticity_entries(const dealii::ParameterHandler& prm);
+  /// Throws std::invalid_argument naming section/entry for a value out of range.
+  void check_plasticity(const std::string& section) const;
 };
 
 /// Reference state: total in-situ stresses and pore pressure, compression positive. Displacements
