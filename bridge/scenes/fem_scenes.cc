@@ -51,7 +51,8 @@ void declare_fem_wellbore(dealii::ParameterHandler& prm) {
                     "degrees.");
   prm.declare_entry(
       "Load steps", "8", Integer(1, 10000),
-      "Plasticity: drilling and drawdown applied in this many equal steps. Units: 1.");
+      "Plasticity: drilling and drawdown applied in this many equal steps (cut when one fails: "
+      "FEM plasticity/Minimum load step fraction). Units: 1.");
   prm.declare_entry("Profile angle", "0", Double(0., 90.),
                     "Angle from the sigma_H direction (x) of the first radial profile; the second "
                     "is 90 degrees from it, so a quarter annulus allows 0 only. Units: degrees.");
@@ -73,6 +74,10 @@ void declare_fem_wellbore(dealii::ParameterHandler& prm) {
   prm.declare_entry("Number of time steps", "20", Integer(1, 1000000),
                     "Transient mode: number of implicit Euler steps after the undrained step. "
                     "Units: 1.");
+  prm.leave_subsection();
+  // The nonlinear solve of FEM wellbore/Mohr-Coulomb plasticity (the entries of FEM solver).
+  prm.enter_subsection("FEM plasticity");
+  fem::SolverParameters::declare_plasticity_entries(prm);
   prm.leave_subsection();
 }
 
@@ -118,6 +123,10 @@ FemWellboreScene read_fem_wellbore(const dealii::ParameterHandler& const_prm) {
   const double time_step = prm.get_double("Time step");
   const auto n_time_steps = static_cast<unsigned int>(prm.get_integer("Number of time steps"));
   prm.leave_subsection();
+  prm.enter_subsection("FEM plasticity");
+  scene.biot.solver.parse_plasticity_entries(prm);
+  prm.leave_subsection();
+  scene.biot.solver.check_plasticity("FEM plasticity");
   require_input(time_step > 0.0, "FEM wellbore/Time step", time_step, "a positive time step (s)");
   require_input(full || scene.profile_angle == 0.0, "FEM wellbore/Profile angle",
                 scene.profile_angle * 180.0 / kPi,
@@ -218,6 +227,7 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
     tic = now;
   };
   const bool plastic = scene.biot.material.plasticity;
+  const bool newton = scene.biot.solver.nonlinear_solver == fem::NonlinearSolver::newton;
   // Drilling and drawdown in load steps: the wall stress goes from the in-situ value to P_i and
   // the pressure at the wall from P_0 to P_i (one step when elastic).
   auto loading_at = [&](double s) {
@@ -240,23 +250,15 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
   fem::BiotSolver<2> solver(first);
   lap("FEM setup");
   // steady: each load step solved drained; undrained and transient: each load step undrained,
-  // then (transient) the time steps with the final loading.
-  unsigned int iterations = 0, linear_iterations = 0;
+  // then (transient) the time steps with the final loading. A load step whose plastic solve
+  // fails is cut (BiotSolver::solve_load_path).
+  const fem::LoadPathStatistics path =
+      solver.solve_load_path(loading_at, scene.load_steps, scene.mode != FemWellboreMode::steady);
+  unsigned int iterations = path.nonlinear_iterations, linear_iterations = path.linear_iterations;
   auto count = [&] {
     iterations += solver.last_nonlinear_iterations();
     linear_iterations += solver.last_statistics().linear_iterations;
   };
-  for (unsigned int step = 1; step <= scene.load_steps; ++step) {
-    if (step > 1) {
-      solver.set_boundary_conditions(loading_at(static_cast<double>(step) / scene.load_steps));
-    }
-    if (scene.mode == FemWellboreMode::steady) {
-      solver.solve_steady();
-    } else {
-      solver.solve_undrained();
-    }
-    count();
-  }
   if (scene.mode == FemWellboreMode::transient) {
     for (unsigned int n = 0; n < scene.biot.solver.n_time_steps; ++n) {
       solver.advance(scene.biot.solver.time_step);
@@ -274,7 +276,9 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
   context.log("FEM wellbore: " + std::to_string(solver.n_cells()) + " cells, " +
               std::to_string(solver.n_dofs()) + " dofs, " + state + ", " +
               (plastic ? "Mohr-Coulomb (" + std::to_string(scene.load_steps) + " load steps, " +
-                             std::to_string(iterations) + " iterations)"
+                             std::to_string(path.increments) + " increments after " +
+                             std::to_string(path.cuts) + " cuts, " + std::to_string(iterations) +
+                             (newton ? " Newton" : " fixed-point") + " iterations)"
                        : std::string("elastic")) +
               (iterative ? ", " + std::to_string(linear_iterations) + " FGMRES iterations"
                          : std::string(", direct solver")));
@@ -381,6 +385,10 @@ void run_fem_wellbore(const dealii::ParameterHandler& prm, RunContext& context) 
       }
     }
     context.results()["fem_plastic_radius_m"] = rc;
+    context.results()["nonlinear_solver"] = newton ? "Newton" : "fixed point";
+    context.results()["nonlinear_iterations"] = iterations;
+    context.results()["load_increments"] = path.increments;
+    context.results()["load_step_cuts"] = path.cuts;
     context.log("FEM Mohr-Coulomb plastic radius " + std::to_string(rc * 1e3) + " mm (Risnes " +
                 std::to_string(risnes.plastic_radius() * 1e3) + " mm)");
   }

@@ -11,7 +11,10 @@
 //   d sigma_zz = nu_u (d sigma_r + d sigma_theta));
 // - a profile angle between the mesh's vertex angles runs on the full annulus (its last point
 //   inside the mesh) and is refused on the quarter annulus;
-// - a time step of 0 is refused, naming the parameter.
+// - a time step of 0 is refused, naming the parameter;
+// - Mohr-Coulomb (cases/fem-wellbore/fem-wellbore-mohr-coulomb.prm): the plastic radius against
+//   Risnes with the same flow, and Newton's iteration count against the fixed point's 276; the
+//   hard case (two refinements, R_0 = 50 R_i, c = 2 MPa, phi = 55 deg) converges.
 // (sandbridge does not initialise MPI in main, so the scene is not run under mpirun here.)
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -32,16 +35,17 @@ using sandbridge::testing::run_cli;
 
 namespace {
 
-std::string case_file() {
-  return std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/fem-wellbore/fem-wellbore.prm";
+std::string case_file(const std::string& name = "fem-wellbore") {
+  return std::string(SANDBRIDGE_SOURCE_DIR) + "/cases/fem-wellbore/" + name + ".prm";
 }
 
 /// Runs the case with extra --set options; returns summary.json's results.
-nlohmann::json run_case(const std::string& name, const std::string& sets) {
+nlohmann::json run_case(const std::string& name, const std::string& sets,
+                        const std::string& file = case_file()) {
   const fs::path dir = fs::temp_directory_path() /
                        ("sandbridge-fem-wellbore-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  const auto r = run_cli("run " + case_file() + " --quiet --output " + dir.string() +
+  const auto r = run_cli("run " + file + " --quiet --output " + dir.string() +
                          " --set 'FEM wellbore/Write VTU=false' " + sets);
   EXPECT_EQ(r.exit_code, 0) << name << ": " << r.output;
   std::ifstream in(dir / "summary.json");
@@ -134,4 +138,36 @@ TEST(FemWellbore, ANonPositiveTimeStepIsRefused) {
   EXPECT_NE(r.output.find("FEM wellbore/Time step"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "summary.json"));
   fs::remove_all(dir);
+}
+
+TEST(FemWellbore, MohrCoulombNewtonMatchesRisnesInFewIterations) {
+  // Plastic radius (the outermost quadrature point with plastic strain) against Risnes with the
+  // same flow: within 3 %, about one spacing of the radial Gauss points at r = 11 mm (the cells
+  // there grow by 10^(1/32) = 7.5 % per cell, three points each). The fixed-point iteration took
+  // 276 iterations on this case; Newton needs at most 3 per load step (8 steps, 19 measured).
+  const auto mc = run_case("mohr-coulomb", "", case_file("fem-wellbore-mohr-coulomb"));
+  ASSERT_FALSE(mc.is_null());
+  EXPECT_EQ(mc["nonlinear_solver"], "Newton");
+  EXPECT_EQ(mc["load_step_cuts"].get<int>(), 0);
+  EXPECT_LE(mc["nonlinear_iterations"].get<int>(), 24);
+  EXPECT_NEAR(
+      mc["fem_plastic_radius_m"].get<double>() / mc["risnes_plastic_radius_m"].get<double>(), 1.0,
+      0.03);
+}
+
+TEST(FemWellbore, MohrCoulombHardCaseConverges) {
+  // Two global refinements (18915 dofs), R_0 = 50 R_i, c = 2 MPa, phi = 55 deg, 8 load steps: the
+  // fixed point exceeded its 2000 iterations here. Newton converges; the plastic radius within 3 %
+  // of Risnes (the Gauss point spacing at R_c is half the case's).
+  const auto hard = run_case("mohr-coulomb-hard",
+                             "--set 'FEM wellbore/Global refinements=2' "
+                             "--set 'Wellbore geometry/Outer radius=0.4' "
+                             "--set 'Rock/Cohesion=2e6' --set 'Rock/Friction angle=55'",
+                             case_file("fem-wellbore-mohr-coulomb"));
+  ASSERT_FALSE(hard.is_null());
+  EXPECT_EQ(hard["n_dofs"].get<int>(), 18915);
+  EXPECT_LE(hard["nonlinear_iterations"].get<int>(), 40);
+  EXPECT_NEAR(
+      hard["fem_plastic_radius_m"].get<double>() / hard["risnes_plastic_radius_m"].get<double>(),
+      1.0, 0.03);
 }
