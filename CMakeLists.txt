@@ -15,6 +15,7 @@ endif()
 option(SANDBRIDGE_WERROR "Treat warnings as errors (CI)" OFF)
 option(SANDBRIDGE_ASSERTS "Keep sandbridge assertions in optimised builds" OFF)
 option(SANDBRIDGE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(SANDBRIDGE_TSAN "Build with ThreadSanitizer (clang and LLVM's libomp only)" OFF)
 
 # ---- Dependencies -------------------------------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -56,9 +57,26 @@ endif()
 if(SANDBRIDGE_ASSERTS)
   add_compile_definitions(SANDBRIDGE_ASSERTS=1)
 endif()
+if(SANDBRIDGE_SANITIZE AND SANDBRIDGE_TSAN)
+  message(FATAL_ERROR "SANDBRIDGE_SANITIZE (ASan) and SANDBRIDGE_TSAN cannot share one build")
+endif()
 if(SANDBRIDGE_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  # -fno-sanitize-recover: a UBSan finding aborts the test instead of printing and going on, so
+  # that ctest sees it as a failure (ASan always aborts).
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(SANDBRIDGE_TSAN)
+  # GCC's libgomp is not instrumented for ThreadSanitizer: its barriers and reductions look like
+  # races. LLVM's libomp with its Archer tool (libarcher.so, loaded through OMP_TOOL_LIBRARIES)
+  # tells TSan about the OpenMP synchronisation, so TSan needs clang and its libomp.
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SANDBRIDGE_TSAN needs clang (LLVM's libomp); see the tsan preset")
+  endif()
+  # -Wno-pass-failed: TSan's instrumentation keeps the `omp simd` loops scalar, and clang says so.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-pass-failed)
+  add_link_options(-fsanitize=thread)
 endif()
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
   add_compile_options(-O3)
