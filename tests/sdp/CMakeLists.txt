@@ -3,6 +3,9 @@
 add_executable(test_sdp test_water_element.cc)
 target_link_libraries(test_sdp PRIVATE sandbridge_sdp GTest::gtest_main sandbridge_warnings)
 gtest_discover_tests(test_sdp DISCOVERY_TIMEOUT 60)
+sandbridge_test_labels(test_sdp sdp asan)
+# The rig tests below are not in the ASan lane: a few minutes each under ASan (the oedometer
+# and undrained-compression runs), more than the CI budget holds.
 # Water elements in the DEM engine and the chapter 4 cases against Skempton B and Terzaghi.
 add_executable(test_sdp_coupling test_water_coupling.cc test_oedometer_irregular.cc)
 target_link_libraries(test_sdp_coupling PRIVATE sandbridge_sdp_rigs GTest::gtest_main sandbridge_warnings)
