@@ -4,14 +4,19 @@ add_library(sandbridge_dem
   core/particles.cc
   core/domain.cc
   core/simulation.cc
+  core/integrator.cc
+  core/time_step.cc
+  core/energy_budget.cc
   core/state_checkpoint.cc
   core/prescribed_displacement.cc
   core/memory_estimate.cc
   contact/contact_law.cc
   contact/parallel_bond.cc
+  contact/pair_loops.cc
   neighbor/neighbor_list.cc
   neighbor/neighbor_list_checkpoint.cc
   wall/walls.cc
+  wall/wall_forces.cc
   bench/packing.cc
   bench/bench.cc
   verify/impact.cc

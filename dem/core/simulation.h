@@ -27,6 +27,7 @@
 #include "dem/contact/parallel_bond.h"
 #include "dem/core/checkpointable.h"
 #include "dem/core/domain.h"
+#include "dem/core/energy_budget.h"
 #include "dem/core/parameters.h"
 #include "dem/core/particles.h"
 #include "dem/neighbor/neighbor_list.h"
@@ -115,20 +116,6 @@ double single_grain_time_step(const ContactParameters& contact, double radius, d
 void check_time_step_for_grains(const IntegrationParameters& integration,
                                 const ContactParameters& contact, double smallest_radius,
                                 double density);
-
-/// Energy book-keeping (J), when enabled. Kinetic energy at the integer time from the product of
-/// the two half-step velocities, which the central-difference scheme conserves.
-struct EnergyBudget {
-  double kinetic = 0.0;
-  double strain = 0.0;           ///< contact and bond springs now
-  double contact_damping = 0.0;  ///< dissipated by dashpots, accumulated
-  double friction = 0.0;         ///< dissipated by slip, accumulated
-  double local_damping = 0.0;    ///< dissipated by local damping, accumulated
-  double external_work = 0.0;    ///< by gravity, external forces and moving walls, accumulated
-  double initial = 0.0;          ///< kinetic + strain when book-keeping started
-  /// (stored + dissipated - initial - external work) / max(initial + |external work|, tiny).
-  double balance_error() const;
-};
 
 /// A run whose motion is no longer one an explicit integration of the contact forces can give:
 /// a position, velocity or spin that is not finite, or a grain that moves more than
