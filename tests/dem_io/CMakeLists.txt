@@ -2,10 +2,11 @@
 add_executable(test_dem_io test_particle_snapshot.cc)
 target_link_libraries(test_dem_io PRIVATE sandbridge_dem_io GTest::gtest_main sandbridge_warnings)
 gtest_discover_tests(test_dem_io DISCOVERY_TIMEOUT 60)
-# Checkpoint files and restart equality of the DEM engine.
+# Checkpoint files and restart equality of the DEM engine; HDF5 itself to find the datasets'
+# bytes in a file (and to write a file of the old format).
 add_executable(test_dem_checkpoint test_checkpoint.cc)
-target_link_libraries(test_dem_checkpoint PRIVATE sandbridge_dem_io GTest::gtest_main
-                                                  sandbridge_warnings)
+target_link_libraries(test_dem_checkpoint PRIVATE sandbridge_dem_io PkgConfig::HDF5_MPI MPI::MPI_C
+                                                  GTest::gtest_main sandbridge_warnings)
 gtest_discover_tests(test_dem_checkpoint DISCOVERY_TIMEOUT 60)
 # Per-particle snapshot fields and broken bonds read back.
 add_executable(test_dem_particle_fields test_particle_fields.cc)
