@@ -2,8 +2,12 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <regex>
+#include <system_error>
+#include <utility>
 
 #include "bridge/run/run_context.h"
 #include "bridge/run/stop_request.h"
@@ -47,25 +51,29 @@ std::string checkpoint_file_name(long step) {
   return name;
 }
 
-fs::path newest_checkpoint(const fs::path& run_dir) {
+std::vector<fs::path> checkpoints_newest_first(const fs::path& run_dir) {
   const fs::path dir = run_dir / checkpoint_folder;
+  std::vector<std::pair<long, fs::path>> found;
   if (!fs::is_directory(dir))
     return {};
   static const std::regex complete("checkpoint_([0-9]{12})\\.h5");
-  fs::path newest;
-  long newest_step = -1;
   for (const auto& entry : fs::directory_iterator(dir)) {
     std::smatch m;
     const std::string name = entry.path().filename().string();
-    if (!std::regex_match(name, m, complete))
-      continue;  // a .partial file is an interrupted write
-    const long step = std::stol(m[1].str());
-    if (step > newest_step) {
-      newest_step = step;
-      newest = entry.path();
-    }
+    if (std::regex_match(name, m, complete))  // a .partial file is an interrupted write
+      found.emplace_back(std::stol(m[1].str()), entry.path());
   }
-  return newest;
+  std::sort(found.begin(), found.end(),
+            [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::vector<fs::path> files;
+  for (auto& [step, path] : found)
+    files.push_back(std::move(path));
+  return files;
+}
+
+fs::path newest_checkpoint(const fs::path& run_dir) {
+  const auto files = checkpoints_newest_first(run_dir);
+  return files.empty() ? fs::path() : files.front();
 }
 
 void require_scene_name(const dem::SectionReader& in, const std::string& scene) {
@@ -126,7 +134,6 @@ void Checkpointer::write(long step, double time,
                          const std::vector<const dem::Checkpointable*>& sections) {
   auto scope = context_.timer().scope("checkpoints");
   const fs::path dir = context_.output_dir() / checkpoint_folder;
-  fs::create_directories(dir);
   const RunIdentity& id = context_.identity();
   dem::CheckpointHeader header;
   header.program_version = id.program_version;
@@ -135,17 +142,55 @@ void Checkpointer::write(long step, double time,
   header.step = step;
   header.time = time;
   const fs::path file = dir / checkpoint_file_name(step);
+  // The checkpoint the run could resume from now, which must survive whatever happens below.
+  fs::path previous;
+  for (const auto& p : checkpoints_newest_first(context_.output_dir()))
+    if (p != file && p.filename() < file.filename()) {
+      previous = p;
+      break;
+    }
+  const std::string kept = previous.empty()
+                               ? std::string("there is no earlier checkpoint")
+                               : "the previous checkpoint '" + previous.string() + "' is kept";
   // Before the file appears: a signal that arrives once it is visible must wait for the next
   // checkpoint, not stop the run without one (the file would be there, the summary not).
   set_checkpointing(true);
-  dem::write_checkpoint(file, header, sections);
-  // The new file is complete and on disk: the older ones may go.
+  try {
+    std::error_code error;
+    fs::create_directories(dir, error);
+    if (error)
+      throw std::runtime_error(
+          "cannot create '" + dir.string() + "': " +
+          (error.value() == ENOSPC ? std::string("no space left on device") : error.message()));
+    dem::write_checkpoint(file, header, sections);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("checkpoint of step " + std::to_string(step) +
+                             " not written: " + e.what() + "; " + kept);
+  }
+  // Read back before anything older goes: a file that does not give back what was written
+  // (a failing disk, a file system that lost the data) must not replace a good one. The read
+  // comes mostly from the page cache; it checks the whole write path up to there.
+  try {
+    dem::verify_checkpoint(file);
+  } catch (const dem::CheckpointError& e) {
+    std::error_code ignored;
+    fs::remove(file, ignored);
+    throw std::runtime_error("checkpoint '" + file.string() +
+                             "' failed its read-back check and was removed (" + e.what() + "); " +
+                             kept);
+  }
+  // The new file is complete and checked: all older ones but `previous` may go. Checkpoints of
+  // higher steps go too: they are the damaged ones a resume fell back from.
   std::vector<fs::path> older;
   for (const auto& entry : fs::directory_iterator(dir))
-    if (entry.path() != file && entry.path().extension() == ".h5")
+    if (entry.path() != file && entry.path() != previous && entry.path().extension() == ".h5")
       older.push_back(entry.path());
-  for (const auto& path : older)
-    fs::remove(path);
+  for (const auto& path : older) {
+    std::error_code error;
+    if (!fs::remove(path, error) && error)
+      context_.log("warning: old checkpoint '" + path.string() +
+                   "' could not be removed: " + error.message());
+  }
   last_step_ = step;
   last_time_ = std::chrono::steady_clock::now();
   context_.log("checkpoint: step " + std::to_string(step) + " in " + file.string());

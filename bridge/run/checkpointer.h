@@ -2,8 +2,10 @@
 // Checkpoints of a run: the sections a scene names (the DEM engine, the scene's own phase
 // state, its output series) written to DIR/checkpoints/checkpoint_<step>.h5 at a set interval
 // of steps and/or wall-clock seconds, and restored by `sandbridge run --resume DIR`. Each file
-// is written under a temporary name and renamed when complete; only then is the previous one
-// removed, so a run killed at any moment leaves a complete checkpoint at most one interval old.
+// is written under a temporary name, renamed when complete and read back against its checksums;
+// only then are the older ones removed, all but the one before it. So a run killed at any moment
+// leaves a complete checkpoint at most one interval old, and a checkpoint damaged later on disk
+// leaves the previous one to resume from (--resume falls back to it).
 
 #include <chrono>
 #include <filesystem>
@@ -32,6 +34,9 @@ struct CheckpointParameters {
 
 /// checkpoint_000000012000.h5 for step 12000.
 std::string checkpoint_file_name(long step);
+/// The complete checkpoints in run_dir/checkpoints (the names checkpoint_file_name gives, no
+/// .partial files), the highest step first; empty when there are none.
+std::vector<std::filesystem::path> checkpoints_newest_first(const std::filesystem::path& run_dir);
 /// The newest complete checkpoint in run_dir/checkpoints (highest step), or an empty path.
 std::filesystem::path newest_checkpoint(const std::filesystem::path& run_dir);
 
@@ -55,7 +60,10 @@ class Checkpointer {
   bool maybe_write(long step, double time, const std::vector<const dem::Checkpointable*>& sections);
   /// Whether an interval has passed, so that maybe_write(step, ...) would write now.
   bool due(long step) const;
-  /// Writes a checkpoint now and removes the older ones.
+  /// Writes a checkpoint now, reads it back against its checksums and then removes the older
+  /// ones but the newest of them. Throws std::runtime_error naming the file and the reason (a full
+  /// disk says "no space left on device") when it cannot be written or read back; the older
+  /// checkpoints are left as they were then, and the new file is removed.
   void write(long step, double time, const std::vector<const dem::Checkpointable*>& sections);
 
  private:
