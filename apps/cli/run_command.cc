@@ -2,8 +2,11 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <ctime>
@@ -258,8 +261,6 @@ std::string first_difference(const std::string& a, const std::string& b) {
   }
 }
 
-// The checkpoint an interrupted run continues from, after checking that the run can be
-// continued: parameters.prm present and unchanged, a checkpoint there, written by this version.
 /// Whether the summary.json of an output folder records a run that failed or was stopped by a
 /// signal (which --resume may continue from its newest checkpoint).
 bool failed_run(const fs::path& summary) {
@@ -269,7 +270,13 @@ bool failed_run(const fs::path& summary) {
          (j.value("status", "") == "failed" || j.value("status", "") == "interrupted");
 }
 
-fs::path checkpoint_to_resume(const RunOptions& options, std::string& warning) {
+// The checkpoint an interrupted run continues from, after checking that the run can be
+// continued: parameters.prm present and unchanged, a checkpoint there, written by this version.
+// It is the newest intact one, read through against its checksums; a damaged newer one is passed
+// over, and `damaged` says so ("checkpoint X is damaged (...); resuming from Y"). Throws
+// CaseError when there is none, or none intact.
+fs::path checkpoint_to_resume(const RunOptions& options, std::string& warning,
+                              std::string& damaged) {
   const fs::path dir = options.resume;
   if (!fs::is_directory(dir))
     throw CaseError("--resume '" + dir.string() + "' is not a folder");
@@ -279,18 +286,34 @@ fs::path checkpoint_to_resume(const RunOptions& options, std::string& warning) {
   if (fs::exists(dir / "summary.json") && !failed_run(dir / "summary.json"))
     throw CaseError("--resume '" + dir.string() +
                     "' holds a run that finished (summary.json); there is nothing to resume");
-  const fs::path file = bridge::newest_checkpoint(dir);
-  if (file.empty())
+  const std::vector<fs::path> files = bridge::checkpoints_newest_first(dir);
+  if (files.empty())
     throw CaseError("--resume '" + dir.string() + "': no checkpoint in '" +
                     (dir / "checkpoints").string() +
                     "'; the run wrote none before it stopped (set \"Checkpoint/interval steps\" "
                     "or \"Checkpoint/interval seconds\" in the case to have them)");
+  fs::path file;
   dem::CheckpointHeader header;
-  try {
-    header = dem::read_checkpoint_header(file);
-  } catch (const dem::CheckpointError& e) {
-    throw CaseError(std::string("--resume: ") + e.what());
+  std::string passed_over;
+  for (const fs::path& candidate : files) {
+    try {
+      header = dem::verify_checkpoint(candidate);
+      file = candidate;
+      break;
+    } catch (const dem::CheckpointDamaged& e) {
+      // Damage, found by a checksum or by HDF5: the one before it may still be whole.
+      passed_over +=
+          "checkpoint " + candidate.filename().string() + " is damaged (" + e.what() + "); ";
+    } catch (const dem::CheckpointError& e) {
+      // Another format version, a missing section: an older file would not do better.
+      throw CaseError(std::string("--resume: ") + e.what());
+    }
   }
+  if (file.empty())
+    throw CaseError("--resume '" + dir.string() + "': no intact checkpoint: " + passed_over +
+                    "the run cannot be continued; start it again");
+  if (!passed_over.empty())
+    damaged = passed_over + "resuming from " + file.string();
   if (header.program_version != SANDBRIDGE_VERSION)
     throw CaseError("--resume: checkpoint '" + file.string() + "' was written by sandbridge " +
                     header.program_version + "; this is sandbridge " + SANDBRIDGE_VERSION +
@@ -310,6 +333,23 @@ fs::path checkpoint_to_resume(const RunOptions& options, std::string& warning) {
   return file;
 }
 
+// A run that failed on a full disk says so, whichever writer met the full disk first (some name
+// only the file they could not write): when the output folder's file system has (next to)
+// nothing left, the message adds it, in the words people search for.
+std::string with_full_disk(const std::string& message, const fs::path& dir) {
+  std::string lower = message;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  struct statvfs disk;
+  if (lower.find("no space left") != std::string::npos || ::statvfs(dir.c_str(), &disk) != 0)
+    return message;
+  const auto free_bytes = static_cast<unsigned long long>(disk.f_bavail) * disk.f_frsize;
+  if (free_bytes >= (1ull << 20))
+    return message;
+  return message + " (no space left on device: the file system of '" + dir.string() + "' has " +
+         std::to_string(free_bytes) + " bytes free)";
+}
+
 }  // namespace
 
 int run_command(const Arguments& args) {
@@ -325,7 +365,7 @@ int run_command(const Arguments& args) {
   CaseReader reader;
   const bridge::Scene* scene = nullptr;
   fs::path resume_from;
-  std::string resume_warning;
+  std::string resume_warning, resume_damaged;
   std::unique_ptr<OutputFolderLock> output_lock;
   const auto scenes = bridge::all_scenes();
   try {
@@ -333,7 +373,9 @@ int run_command(const Arguments& args) {
       // A live run's folder is refused before anything in it is read.
       if (fs::is_directory(options.resume))
         output_lock = std::make_unique<OutputFolderLock>(options.resume);
-      resume_from = checkpoint_to_resume(options, resume_warning);
+      resume_from = checkpoint_to_resume(options, resume_warning, resume_damaged);
+      if (!resume_damaged.empty())
+        std::cerr << "sandbridge run: " << resume_damaged << "\n";
     }
     reader.read_file(options.case_file);
     for (const auto& o : options.overrides)
@@ -381,6 +423,8 @@ int run_command(const Arguments& args) {
   context.set_identity({SANDBRIDGE_VERSION, SANDBRIDGE_GIT_REVISION, parameters});
   if (resuming) {
     context.log(version_string() + ": resuming scene '" + scene->name + "' in " + options.resume);
+    if (!resume_damaged.empty())
+      context.log(resume_damaged);
     if (!resume_warning.empty())
       context.log(resume_warning);
     context.set_resume_checkpoint(resume_from);
@@ -440,10 +484,11 @@ int run_command(const Arguments& args) {
       record_failure(e.what());
     return 1;
   } catch (const std::exception& e) {
-    context.log(std::string("error: the run failed: ") + e.what());
+    const std::string message = with_full_disk(e.what(), options.output);
+    context.log("error: the run failed: " + message);
     std::cerr << "sandbridge run: error: the run failed in phase '" << context.phase()
-              << "': " << e.what() << "\n";
-    record_failure(e.what());
+              << "': " << message << "\n";
+    record_failure(message);
     return 1;
   }
   context.finish(info);
