@@ -180,11 +180,15 @@ void Checkpointer::write(long step, double time,
                              kept);
   }
   // The new file is complete and checked: all older ones but `previous` may go. Checkpoints of
-  // higher steps go too: they are the damaged ones a resume fell back from.
+  // higher steps go too: they are the damaged ones a resume fell back from; and the .partial
+  // files of writes a kill interrupted, which nothing can resume from.
   std::vector<fs::path> older;
-  for (const auto& entry : fs::directory_iterator(dir))
-    if (entry.path() != file && entry.path() != previous && entry.path().extension() == ".h5")
-      older.push_back(entry.path());
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const fs::path& p = entry.path();
+    const bool partial = p.extension() == ".partial" && p.stem().extension() == ".h5";
+    if (p != file && p != previous && (p.extension() == ".h5" || partial))
+      older.push_back(p);
+  }
   for (const auto& path : older) {
     std::error_code error;
     if (!fs::remove(path, error) && error)

@@ -134,8 +134,11 @@ TEST_F(ResumeIntegrity, DamagedNewestCheckpointFallsBackToThePreviousOne) {
   ASSERT_FALSE(s.previous.empty());
   fs::copy(killed, both, fs::copy_options::recursive);
 
-  // 8 bytes in the middle of the particles' x coordinates of the newest checkpoint.
+  // 8 bytes in the middle of the particles' x coordinates of the newest checkpoint; and the
+  // partial file a kill in the middle of the next write leaves.
   ASSERT_NO_FATAL_FAILURE(damage_dataset(s.newest, "/dem/particles/x"));
+  const fs::path partial = s.newest.string() + ".partial";
+  std::ofstream(partial) << "interrupted";
   const CliResult r = sandbridge::testing::resume(killed);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string expected = "checkpoint " + s.newest.filename().string() + " is damaged (" +
@@ -152,8 +155,10 @@ TEST_F(ResumeIntegrity, DamagedNewestCheckpointFallsBackToThePreviousOne) {
       << summary_results(straight).dump(1) << "\n"
       << summary_results(killed).dump(1);
   EXPECT_GT(summary_results(killed)["bonds_broken"].get<long>(), 0);
-  // The damaged checkpoint went with the first checkpoint the resumed run wrote.
+  // The damaged checkpoint and the partial file went with the first checkpoint the resumed run
+  // wrote.
   EXPECT_FALSE(fs::exists(s.newest));
+  EXPECT_FALSE(fs::exists(partial));
 
   // Both damaged: the newest cut to half its length (HDF5 cannot open it), the previous one with
   // 8 changed bytes in its particle velocities. Nothing to resume from: exit 2, both named.
