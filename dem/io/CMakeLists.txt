@@ -4,6 +4,7 @@
 add_library(sandbridge_dem_io
   particle_snapshot.cc
   checkpoint_file.cc
+  hdf5_file_image.cc
   particle_fields.cc
 )
 target_include_directories(sandbridge_dem_io PUBLIC ${PROJECT_SOURCE_DIR})

@@ -1,5 +1,7 @@
 #include "dem/io/particle_snapshot.h"
 
+#include "dem/io/hdf5_file_image.h"
+
 #include <hdf5.h>
 
 #include <cstdio>
@@ -155,10 +157,8 @@ void SnapshotSeries::write_snapshot(const std::vector<double>& xyz, double time,
   snapshot.n_points = n_points;
 
   const auto path = directory_ / snapshot.file;
-  const auto temporary = directory_ / (snapshot.file + ".partial");
-  {
-    Handle h5(H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose,
-              "create '" + temporary.string() + "'");
+  // Built in memory and written whole: a full disk is an error naming the file, not a crash.
+  write_hdf5_file_atomically(path, "snapshot", [&](hid_t h5) {
     write_dataset(h5, "position", xyz, snapshot.n_points, 3);
     for (const auto& [name, values] : fields.scalars) {
       write_dataset(h5, name, values, snapshot.n_points, 1);
@@ -172,10 +172,7 @@ void SnapshotSeries::write_snapshot(const std::vector<double>& xyz, double time,
       write_dataset(h5, name, values, snapshot.n_points, 9);
       snapshot.tensors.push_back(name);
     }
-    if (H5Fflush(h5, H5F_SCOPE_GLOBAL) < 0)
-      throw std::runtime_error("HDF5: cannot flush '" + temporary.string() + "'");
-  }
-  std::filesystem::rename(temporary, path);
+  });
   snapshots_.push_back(std::move(snapshot));
   write_xdmf();
 }

@@ -242,6 +242,28 @@ TEST_F(ResumeIntegrity, DiskFullWhileWritingACheckpointFailsCleanlyAndTheRunResu
   EXPECT_EQ(summary_results(straight), summary_results(full));
 }
 
+// A full disk while a particle snapshot is written: the snapshot is built in memory and written
+// whole (dem/io/hdf5_file_image.h), so the run fails with the reason instead of crashing in HDF5
+// (exit 139 before), and leaves no partial snapshot.
+TEST_F(ResumeIntegrity, DiskFullWhileWritingASnapshotFailsCleanly) {
+  const fs::path full = dir_ / "full";
+  CliResult r;
+  {
+    ScopedEnvironment environment;
+    environment.set("LD_PRELOAD", FULL_DISK_PRELOAD);
+    environment.set("SANDBRIDGE_FULL_DISK_DIR", full.string());
+    environment.set("SANDBRIDGE_FULL_DISK_COUNT", "/particles/");
+    environment.set("SANDBRIDGE_FULL_DISK_AFTER", "4096");
+    r = sandbridge::testing::run_into(case_arguments(true), full);
+  }
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("cannot write snapshot "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no space left on device"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("HDF5-DIAG"), std::string::npos) << r.output;
+  for (const auto& entry : fs::directory_iterator(full / "particles"))
+    EXPECT_NE(entry.path().extension(), ".partial") << "left behind: " << entry.path();
+}
+
 // The reproduction of the issue on a real full file system: a 20 KiB tmpfs, mounted in a mount
 // namespace of its own (root, or an unprivileged user namespace where the system allows them).
 TEST_F(ResumeIntegrity, RealTinyFileSystemFailsWithNoSpaceLeft) {
@@ -267,10 +289,11 @@ TEST_F(ResumeIntegrity, RealTinyFileSystemFailsWithNoSpaceLeft) {
   }
   if (output.find("exit ") == std::string::npos)
     GTEST_SKIP() << "no tmpfs can be mounted here: " << output;
-  // The first write that fails here is the first particle snapshot's (dem/io/particle_snapshot.cc,
-  // which still lets HDF5 print its error stack): the message comes from the free space.
+  // The first write that fails here is the first particle snapshot's: a clean failure with the
+  // reason, no HDF5 error stack.
   EXPECT_NE(output.find("exit 1\n"), std::string::npos) << output;
   EXPECT_NE(output.find("no space left"), std::string::npos) << output;
+  EXPECT_EQ(output.find("HDF5-DIAG"), std::string::npos) << output;
 }
 
 }  // namespace
