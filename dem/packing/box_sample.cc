@@ -9,6 +9,7 @@
 #include "dem/core/memory_estimate.h"
 #include "dem/core/parameters.h"
 #include "dem/core/simulation.h"
+#include "dem/packing/size_distribution.h"
 
 namespace sandbridge::dem {
 
@@ -63,11 +64,10 @@ void BoxConsolidationParameters::parse_parameters(const ParameterValues& v_in) {
 }
 
 double expected_solid_fraction(const BoxSampleRequest& q) {
-  // E[r^3] of a radius uniform on [a, b]: (b^4 - a^4) / (4 (b - a)), or a^3 when a = b.
-  const double a = q.radius_min, b = q.radius_max;
-  const double mean_r3 = b > a ? (b * b * b * b - a * a * a * a) / (4.0 * (b - a)) : a * a * a;
   const Vec3 L = q.upper - q.lower;
-  return static_cast<double>(q.n_particles) * 4.0 / 3.0 * M_PI * mean_r3 / (L.x * L.y * L.z);
+  return static_cast<double>(q.n_particles) *
+         SizeDistribution::uniform(q.radius_min, q.radius_max).mean_grain_volume() /
+         (L.x * L.y * L.z);
 }
 
 void check_box_sample(const BoxSampleRequest& q, const std::string& count_parameter) {
