@@ -10,6 +10,7 @@ add_library(sandbridge_dem
   core/state_checkpoint.cc
   core/prescribed_displacement.cc
   core/memory_estimate.cc
+  core/fluid.cc
   contact/contact_law.cc
   contact/parallel_bond.cc
   contact/pair_loops.cc

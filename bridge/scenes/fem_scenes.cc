@@ -146,7 +146,7 @@ FemWellboreScene read_fem_wellbore(const dealii::ParameterHandler& const_prm) {
   b.material.poisson_ratio = w.rock.poisson_ratio;
   b.material.biot_coefficient = w.rock.beta;
   b.material.biot_modulus = 0.0;  // from K_f and porosity
-  b.material.fluid_bulk_modulus = w.fluid.bulk_modulus;
+  b.material.fluid_bulk_modulus = w.fluid.bulk_modulus();
   b.material.porosity = w.rock.porosity;
   b.material.permeability = w.rock.permeability_elastic;
   b.material.viscosity = w.fluid.viscosity;

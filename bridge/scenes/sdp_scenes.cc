@@ -85,12 +85,15 @@ void run_undrained(const dealii::ParameterHandler& prm, RunContext& context) {
       context.log("warning: undrained step " + std::to_string(k + 1) +
                   ": the water elements could not follow the pore volume (the updates within "
                   "the step would raise E_w more than tenfold: the grains rearrange)");
+  for (const std::string& stage : r.unconverged_stages)
+    context.log("warning: not in equilibrium at the end of the " + stage);
   context.write_csv("undrained_compression.csv", table);
 
   auto& res = context.results();
   res["packing"] = q.packing;
   res["particles"] = r.n_particles;
   res["converged"] = r.converged;
+  res["stages_not_in_equilibrium"] = r.unconverged_stages;
   res["seated_porosity"] = r.seated_porosity;
   res["skeleton_compressibility_per_Pa"] = r.skeleton_compressibility;
   res["skempton_B"] = r.skempton_b;

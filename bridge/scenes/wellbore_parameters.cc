@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "bridge/input/dem_schema.h"
 #include "bridge/input/input_checks.h"
 #include "fem/parameters.h"
 
@@ -13,8 +14,13 @@ using dealii::ParameterHandler;
 using dealii::Patterns::Double;
 
 namespace {
-constexpr double darcy = 9.869233e-13;  // m^2
 constexpr double pi = 3.14159265358979323846;
+
+dem::ParameterSchema fluid_schema() {
+  dem::ParameterSchema schema;
+  dem::FluidParameters::declare_parameters(schema);
+  return schema;
+}
 }  // namespace
 
 void WellboreParameters::declare_parameters(ParameterHandler& prm) {
@@ -38,16 +44,15 @@ void WellboreParameters::declare_parameters(ParameterHandler& prm) {
   prm.declare_entry("Beta", "1", Double(0, 1),
                     "Rock compressibility coefficient beta = 1 - C_r/C_b (Risnes 1982). Units: 1.");
   prm.declare_entry("Porosity", "0.25", Double(0, 1), "Initial porosity, in (0, 1). Units: 1.");
-  prm.declare_entry("Elastic zone permeability", "0.6", Double(0),
-                    "Permeability k_e of the intact rock. Units: D.");
-  prm.declare_entry("Plastic zone permeability", "0.6", Double(0),
-                    "Permeability k_c of the yielded rock around the well. Units: D.");
+  prm.declare_entry("Elastic zone permeability", "5.9215398e-13", Double(0),
+                    "Permeability k_e of the intact rock (Table 3.1: 0.6 D = 5.9215398e-13 m^2). "
+                    "Units: m^2.");
+  prm.declare_entry("Plastic zone permeability", "5.9215398e-13", Double(0),
+                    "Permeability k_c of the yielded rock around the well (1 D = 9.869233e-13 "
+                    "m^2). Units: m^2.");
   prm.leave_subsection();
 
-  prm.enter_subsection("Fluid");
-  prm.declare_entry("Viscosity", "0.001", Double(0), "Dynamic viscosity mu. Units: Pa s.");
-  prm.declare_entry("Bulk modulus", "2.2e9", Double(0), "Fluid bulk modulus K_f. Units: Pa.");
-  prm.leave_subsection();
+  declare_schema(fluid_schema(), prm);
 
   prm.enter_subsection("Loading");
   prm.declare_entry(
@@ -84,8 +89,8 @@ void WellboreParameters::parse_parameters(const ParameterHandler& const_prm) {
   rock.friction_angle = prm.get_double("Friction angle");
   rock.beta = prm.get_double("Beta");
   rock.porosity = prm.get_double("Porosity");
-  rock.permeability_elastic = prm.get_double("Elastic zone permeability") * darcy;
-  rock.permeability_plastic = prm.get_double("Plastic zone permeability") * darcy;
+  rock.permeability_elastic = prm.get_double("Elastic zone permeability");
+  rock.permeability_plastic = prm.get_double("Plastic zone permeability");
   prm.leave_subsection();
   require_input(rock.young_modulus > 0, "Rock/Young modulus", rock.young_modulus, "E > 0");
   require_input(rock.poisson_ratio <= fem::kMaxDrainedPoissonRatio, "Rock/Poisson ratio",
@@ -97,16 +102,11 @@ void WellboreParameters::parse_parameters(const ParameterHandler& const_prm) {
   require_input(rock.porosity > 0 && rock.porosity < 1, "Rock/Porosity", rock.porosity,
                 "0 < porosity < 1");
   require_input(rock.permeability_elastic > 0, "Rock/Elastic zone permeability",
-                rock.permeability_elastic / darcy, "k > 0");
+                rock.permeability_elastic, "k > 0 m^2");
   require_input(rock.permeability_plastic > 0, "Rock/Plastic zone permeability",
-                rock.permeability_plastic / darcy, "k > 0");
+                rock.permeability_plastic, "k > 0 m^2");
 
-  prm.enter_subsection("Fluid");
-  fluid.viscosity = prm.get_double("Viscosity");
-  fluid.bulk_modulus = prm.get_double("Bulk modulus");
-  prm.leave_subsection();
-  require_input(fluid.viscosity > 0, "Fluid/Viscosity", fluid.viscosity, "mu > 0");
-  require_input(fluid.bulk_modulus > 0, "Fluid/Bulk modulus", fluid.bulk_modulus, "K_f > 0");
+  fluid.parse_parameters(values_of_schema(fluid_schema(), prm));
 
   prm.enter_subsection("Loading");
   loading.sigma_H = prm.get_double("Sigma H");

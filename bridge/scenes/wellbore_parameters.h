@@ -4,6 +4,7 @@
 // (Castlegate sandstone, thick-walled cylinder 8/80 mm, 15 mm high).
 
 #include "bridge/analytic/risnes.h"
+#include "dem/core/fluid.h"
 
 namespace dealii {
 class ParameterHandler;
@@ -28,11 +29,6 @@ struct RockProperties {
   double permeability_plastic = 0.6 * 9.869233e-13;  ///< k_c [m^2] (0.6 D)
 };
 
-struct FluidProperties {
-  double viscosity = 1e-3;      ///< mu [Pa s]
-  double bulk_modulus = 2.2e9;  ///< K_f [Pa]
-};
-
 struct WellboreLoading {
   double sigma_H = 60e6;        ///< maximum horizontal effective stress at R_0 [Pa]
   double sigma_h = 60e6;        ///< minimum horizontal effective stress at R_0 [Pa]
@@ -43,7 +39,7 @@ struct WellboreLoading {
 struct WellboreParameters {
   WellboreGeometry geometry;
   RockProperties rock;
-  FluidProperties fluid;
+  dem::FluidParameters fluid;  ///< "Fluid", the one declaration every model reads
   WellboreLoading loading;
 
   /// Subsections "Wellbore geometry", "Rock", "Fluid", "Loading".

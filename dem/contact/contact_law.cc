@@ -28,9 +28,18 @@ const ContactLawEntry& contact_law_by_name(const std::string& name) {
   throw InputError("Contact/law", name, "one of " + names);
 }
 
-void ContactParameters::declare_friction(ParameterSchema& s) {
+void ContactParameters::declare_rig_subset(ParameterSchema& s) {
   s.enter_subsection("Contact");
   s.declare_real("friction", 0.5, 0.0, 10.0, "1", "Coulomb friction coefficient at contacts.");
+  s.declare_selection(
+      "pair loop", "vector", {"scalar", "vector"},
+      "How the linear law's particle contacts are computed: eight neighbour-list entries at a "
+      "time in AVX-512 lanes, parallel bonds included (vector, the default; about 1.5 times "
+      "as fast as scalar at 20,000 and 100,000 particles), or one at a time (scalar). The two "
+      "agree within round-off; a sample near failure "
+      "amplifies that into another realization, as another seed or thread count would. "
+      "Hertz-Mindlin contacts, rolling resistance, water elements and energy book-keeping take "
+      "the scalar loop either way, and so does a build without AVX-512.");
   s.leave_subsection();
 }
 
@@ -43,8 +52,14 @@ double ContactParameters::parse_friction(const ParameterValues& given) {
   return friction;
 }
 
+bool ContactParameters::parse_pair_loop(const ParameterValues& given) {
+  ParameterValues v = given;
+  v.enter_subsection("Contact");
+  return v.get_text("pair loop") == "vector";
+}
+
 void ContactParameters::declare_parameters(ParameterSchema& s) {
-  declare_friction(s);
+  declare_rig_subset(s);
   s.enter_subsection("Contact");
   std::vector<std::string> names;
   for (const auto& e : contact_law_table())
@@ -73,15 +88,6 @@ void ContactParameters::declare_parameters(ParameterSchema& s) {
   s.declare_real("rolling damping", 0.0, 0.0, 10.0, "1",
                  "Viscous rolling damping as a fraction of its critical value "
                  "2 sqrt(I_r k_r), acting while the rolling spring is elastic.");
-  s.declare_selection(
-      "pair loop", "scalar", {"scalar", "vector"},
-      "How the linear law's particle contacts are computed: eight neighbour-list entries at a "
-      "time in AVX-512 lanes, parallel bonds included (vector; about 1.5 times as fast as "
-      "scalar at 20,000 and 100,000 particles; the sanding case files set it), or one at a "
-      "time (scalar, the default). The two agree within round-off; a sample near failure "
-      "amplifies that into another realization, as another seed or thread count would. "
-      "Hertz-Mindlin contacts, rolling resistance, water elements and energy book-keeping take "
-      "the scalar loop either way, and so does a build without AVX-512.");
   s.leave_subsection();
 }
 
@@ -100,7 +106,7 @@ void ContactParameters::parse_parameters(const ParameterValues& v_in) {
   rolling_resistance = v.get_text("rolling resistance") == "elastic-plastic";
   rolling_friction = v.get_real("rolling friction");
   rolling_damping = v.get_real("rolling damping");
-  vector_pair_loop = v.get_text("pair loop") == "vector";
+  vector_pair_loop = parse_pair_loop(v_in);
   check();
 }
 

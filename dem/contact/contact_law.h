@@ -31,10 +31,12 @@ class ContactParameters {
   void parse_parameters(const ParameterValues& values);
   /// Throws InputError for physically impossible values.
   void check() const;
-  /// Contact/friction alone, for the rigs that take their test friction from it but set the
-  /// rest of the contact model themselves (the SDP rigs); declare_parameters declares it too.
-  static void declare_friction(ParameterSchema& schema);
+  /// Contact/friction and Contact/pair loop alone, for the rigs that take their test friction
+  /// and loop from them but set the rest of the contact model themselves (the SDP rigs);
+  /// declare_parameters declares them too.
+  static void declare_rig_subset(ParameterSchema& schema);
   static double parse_friction(const ParameterValues& values);
+  static bool parse_pair_loop(const ParameterValues& values);
 
   ContactLaw law = ContactLaw::linear;
   std::string law_name = "linear";
@@ -49,8 +51,8 @@ class ContactParameters {
   double rolling_friction = 0.0;  ///< mu_r: limit moment mu_r R_r F_n (1)
   double rolling_damping = 0.0;   ///< eta_r: fraction of the critical rolling damping (1)
   /// The linear law's contacts eight at a time (contact/linear_pair_batch.h) where the build
-  /// and the case allow it; the scalar loop otherwise (the default).
-  bool vector_pair_loop = false;
+  /// and the case allow it (the default); the scalar loop otherwise.
+  bool vector_pair_loop = true;
 };
 
 }  // namespace sandbridge::dem

@@ -187,8 +187,8 @@ class Simulation : public Checkpointable {
   int threads() const { return n_threads_; }
   /// Contact/pair loop: whether the linear law without rolling, extension or energy terms (its
   /// parallel bonds included) takes the eight-lane contact loop where this build has it
-  /// (contact/linear_pair_batch.h); off by default, which gives the scalar loop (the two agree
-  /// to round-off).
+  /// (contact/linear_pair_batch.h); on by default, off gives the scalar loop (the two agree to
+  /// round-off).
   void set_batched_contacts(bool on) { contact_.vector_pair_loop = on; }
   bool batched_contacts() const { return contact_.vector_pair_loop; }
   /// Whether this build has the eight-lane loop (AVX-512).

@@ -241,6 +241,9 @@ void Simulation::save_checkpoint(SectionWriter& out) const {
                     contact_.contact_modulus, contact_.young_modulus, contact_.poisson_ratio});
     c->write_integer("rolling resistance", contact_.rolling_resistance ? 1 : 0);
     c->write_reals("rolling", {contact_.rolling_friction, contact_.rolling_damping});
+    // The loop changes the order of the force sums, so a resumed run continues bit-identically
+    // only on the loop it was written with.
+    c->write_integer("vector pair loop", contact_.vector_pair_loop ? 1 : 0);
   }
   {
     auto g = out.subsection("integration");
@@ -331,6 +334,8 @@ void Simulation::load_checkpoint(const SectionReader& in) {
     const auto r = c->read_reals("rolling", 2);
     contact_.rolling_friction = r[0];
     contact_.rolling_damping = r[1];
+    if (c->has("vector pair loop"))  // written since the eight-lane loop became the default
+      contact_.vector_pair_loop = c->read_integer("vector pair loop") != 0;
   }
   {
     const auto v = in.subsection("integration")->read_reals("values", 6);

@@ -122,33 +122,4 @@ BisectionResult DissipationBisection::solve(
       " iterations); the DEM pore pressure must grow with beta and reach the target in [0, 1]");
 }
 
-void WaterElementParameters::declare_parameters(ParameterSchema& schema) {
-  schema.enter_subsection("Water elements");
-  schema.declare_real("Water compressibility", 4.5e-10, 0, 1e-3, "1/Pa",
-                      "Compressibility C_w of the pore water (thesis Table 4.1), > 0.");
-  schema.declare_real("Bisection tolerance", 0.005, 0, 1, "1",
-                      "Relative tolerance on the pore pressure ratio when the dissipation factor "
-                      "is searched by bisection (thesis Eq. 4.49).");
-  schema.declare_integer("Bisection iterations", 60, 1, 1000,
-                         "Largest number of DEM runs the bisection for the dissipation factor may "
-                         "take before it reports that it cannot bracket the target.");
-  schema.leave_subsection();
-}
-
-void WaterElementParameters::parse_parameters(const ParameterValues& given) {
-  ParameterValues values = given;  // entering a subsection changes the cursor, not the values
-  values.enter_subsection("Water elements");
-  water_compressibility = values.get_real("Water compressibility");
-  bisection_tolerance = values.get_real("Bisection tolerance");
-  max_bisection_iterations = static_cast<int>(values.get_integer("Bisection iterations"));
-  if (!(water_compressibility > 0))
-    throw InputError(values.full_path("Water compressibility"),
-                     dem::format_number(water_compressibility),
-                     "a compressibility > 0 (water at 20 C: 4.5e-10 1/Pa)");
-  if (!(bisection_tolerance > 0))
-    throw InputError(values.full_path("Bisection tolerance"),
-                     dem::format_number(bisection_tolerance), "a tolerance > 0");
-  values.leave_subsection();
-}
-
 }  // namespace sandbridge::dem::sdp

@@ -101,17 +101,4 @@ class DissipationBisection {
   int max_iterations_;
 };
 
-// ---- Parameters
-// ----------------------------------------------------------------------------------
-
-struct WaterElementParameters {
-  double water_compressibility = 4.5e-10;  ///< C_w [1/Pa]
-  double bisection_tolerance = 0.005;      ///< Eq. 4.49
-  int max_bisection_iterations = 60;
-
-  /// Subsection "Water elements".
-  static void declare_parameters(ParameterSchema& schema);
-  void parse_parameters(const ParameterValues& values);
-};
-
 }  // namespace sandbridge::dem::sdp

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "dem/core/fluid.h"
+
 namespace sandbridge::spf {
 
 namespace {
@@ -14,11 +16,9 @@ constexpr double kDarcy = 9.869233e-13;  // m^2
 }  // namespace
 
 void FlowParameters::declare_parameters(dem::ParameterSchema& s) {
+  dem::FluidParameters::declare_parameters(s);
   s.enter_subsection("SPF");
   s.enter_subsection("Darcy flow");
-  s.declare_real("viscosity", 1.0e-3, 0.0, 1.0e3, "Pa s", "Fluid dynamic viscosity mu.");
-  s.declare_real("fluid compressibility", 4.5e-10, 0.0, 1.0, "1/Pa",
-                 "Fluid compressibility C_f of Eq. 3.9.");
   s.declare_real("permeability", 0.6 * kDarcy, 0.0, 1.0, "m^2",
                  "Initial permeability k_0 of every block (Table 3.1: 0.6 D).");
   s.declare_real("porosity", 0.25, 0.0, 1.0, "1", "Initial porosity phi_0 of every block.");
@@ -33,8 +33,10 @@ void FlowParameters::parse_parameters(const dem::ParameterValues& v_in) {
   dem::ParameterValues v = v_in;
   v.enter_subsection("SPF");
   v.enter_subsection("Darcy flow");
-  viscosity = v.get_real("viscosity");
-  compressibility = v.get_real("fluid compressibility");
+  dem::FluidParameters fluid;
+  fluid.parse_parameters(v_in);
+  viscosity = fluid.viscosity;
+  compressibility = fluid.compressibility;
   permeability = v.get_real("permeability");
   porosity = v.get_real("porosity");
   well_pressure = v.get_real("well pressure");
@@ -44,11 +46,10 @@ void FlowParameters::parse_parameters(const dem::ParameterValues& v_in) {
 
 void FlowParameters::check() const {
   const std::string sec = "SPF/Darcy flow/";
-  if (!(viscosity > 0.0))
-    throw dem::InputError(sec + "viscosity", dem::format_number(viscosity), "> 0 Pa s");
-  if (!(compressibility > 0.0))
-    throw dem::InputError(sec + "fluid compressibility", dem::format_number(compressibility),
-                          "> 0 1/Pa");
+  dem::FluidParameters fluid;
+  fluid.viscosity = viscosity;
+  fluid.compressibility = compressibility;
+  fluid.check();
   if (!(permeability > 0.0))
     throw dem::InputError(sec + "permeability", dem::format_number(permeability), "> 0 m^2");
   if (!(porosity > 0.0 && porosity <= 1.0))

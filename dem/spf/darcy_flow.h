@@ -52,8 +52,8 @@ struct FlowParameters {
   void parse_parameters(const dem::ParameterValues& values);
   void check() const;
 
-  double viscosity = 1.0e-3;                 ///< Pa s (Table 3.1: 1 cP)
-  double compressibility = 4.5e-10;          ///< C_f, 1/Pa (water)
+  double viscosity = 1.0e-3;                 ///< Pa s (Fluid/viscosity; Table 3.1: 1 cP)
+  double compressibility = 4.5e-10;          ///< C_f, 1/Pa (Fluid/compressibility)
   double permeability = 0.6 * 9.869233e-13;  ///< m^2, initial per block (Table 3.1: 0.6 D)
   double porosity = 0.25;                    ///< initial per block (Castlegate)
   double well_pressure = 0.0;                ///< Pa, P_i

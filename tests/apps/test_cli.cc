@@ -252,7 +252,7 @@ TEST_F(Cli, PhysicallyImpossibleValuesAreRejectedBeforeAnyWork) {
       // Accepted before, and 124,266 % off the closed form: the displacement formulation locks.
       {"Rock/Poisson ratio=0.4999999", {"'Rock/Poisson ratio' = '0.4999999'", "locks"}},
       {"Rock/Porosity=1", {"'Rock/Porosity' = '1'", "0 < porosity < 1"}},
-      {"Fluid/Viscosity=0", {"'Fluid/Viscosity' = '0'", "mu > 0"}},
+      {"Fluid/viscosity=0", {"'Fluid/viscosity' = '0'", "mu > 0"}},
       {"Loading/Sigma H=30e6", {"'Loading/Sigma H' = '30000000'", "Sigma H >= Sigma h"}},
   };
   for (const auto& [assignment, fragments] : cases) {

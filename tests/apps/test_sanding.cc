@@ -14,9 +14,13 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "tests/seed_statistics.h"
 
 namespace fs = std::filesystem;
 
+using sandbridge::testing::mean_spread;
+using sandbridge::testing::means_agree;
+using sandbridge::testing::MeanSpread;
 using sandbridge::testing::run_cli;
 
 TEST(SpfSanding, SmallThickWalledCylinderBalancesItsWallLoadsAndCountsEveryGrain) {
@@ -104,20 +108,6 @@ DrySample run_dry_sample(int seed, int threads) {
   return out;
 }
 
-struct MeanSpread {
-  double mean = 0.0, sd = 0.0;
-};
-
-MeanSpread mean_spread(const std::vector<double>& v) {
-  MeanSpread m;
-  for (double x : v)
-    m.mean += x / static_cast<double>(v.size());
-  for (double x : v)
-    m.sd += (x - m.mean) * (x - m.mean) / static_cast<double>(v.size() - 1);
-  m.sd = std::sqrt(m.sd);
-  return m;
-}
-
 TEST(SpfSanding, SmallThickWalledCylinderAt40MPaFollowsRisnesOverSeedsOnOneAndTwoThreads) {
   constexpr int kSeeds = 5;
   std::vector<DrySample> one(kSeeds), two(kSeeds);
@@ -152,9 +142,7 @@ TEST(SpfSanding, SmallThickWalledCylinderAt40MPaFollowsRisnesOverSeedsOnOneAndTw
     EXPECT_LT(b.mean, 0.05);
     EXPECT_NEAR(r.mean, risnes, 0.25 * risnes);
   }
-  const MeanSpread r1 = mean_spread(radius[0]), r2 = mean_spread(radius[1]);
-  const double se = std::sqrt((r1.sd * r1.sd + r2.sd * r2.sd) / kSeeds);
-  EXPECT_LT(std::abs(r1.mean - r2.mean), 3.0 * se)
+  EXPECT_TRUE(means_agree(radius[0], radius[1]))
       << "one and two threads differ beyond their spread";
 }
 

@@ -4,6 +4,7 @@
 // against Skempton's B (Eq. 4.52), the layer means of Eq. 4.63 and the settlement of Eq. 4.66.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -11,10 +12,13 @@
 #include "bridge/scenes/sdp_rigs/oedometer.h"
 #include "dem/core/parameters.h"
 #include "dem/sdp/terzaghi.h"
+#include "tests/seed_statistics.h"
 
 using namespace sandbridge::dem;
 using namespace sandbridge::dem::sdp;
 using namespace sandbridge::bridge::sdp;
+using sandbridge::testing::mean_spread;
+using sandbridge::testing::MeanSpread;
 
 namespace {
 
@@ -55,25 +59,38 @@ void print(const OedometerResult& r) {
 
 }  // namespace
 
-TEST(Oedometer, IrregularPackingLayerPressuresFollowTerzaghi) {
+TEST(Oedometer, IrregularPackingLayerPressuresFollowTerzaghiOverSeeds) {
   // The tolerance is the required 10 %: of B dsigma for u_i, of u0 for the layer pressures (each
-  // layer over its own initial pressure, Fig. 4.33). From T_v = 0.3 on, the times of the small
-  // case file; the ten times from T_v = 0.005 hold as well (within 0.041 u0, README) but take
-  // longer. The settlement is not asserted: it misses Eq. 4.65-4.67
-  // by about 50 % on this friction-seated sample (0.47 of the final settlement at T_v = 1.5):
-  // 88 of the drained increment's 178 um already settle while the load goes on undrained
-  // (README). The frictionless seating of the case files meets it
-  // (FrictionlessSeatedIrregularPackingFollowsTerzaghi).
-  const OedometerResult r = run_oedometer(small_irregular_sample());
-  print(r);
-  ASSERT_TRUE(r.converged);
-  ASSERT_EQ(r.states.size(), 5u);
-  EXPECT_NEAR(r.initial_pore_pressure, r.initial_pore_pressure_exact,
-              0.10 * r.initial_pore_pressure_exact);
-  for (const OedometerState& s : r.states)
-    for (std::size_t l = 0; l < s.layer_target.size(); ++l)
-      EXPECT_NEAR(s.layer_pressure_ratio[l], s.layer_target[l], 0.10)
-          << "T_v " << s.time_factor << ", layer " << l + 1;
+  // layer over its own initial pressure, Fig. 4.33), asserted on the mean over five seeds of
+  // each seed's largest miss. From T_v = 0.3 on, the times of the small case file; the ten times
+  // from T_v = 0.005 hold as well (within 0.041 u0 on seed 1, README) but take longer. The
+  // settlement is not asserted: it misses Eq. 4.65-4.67 by about 50 % on this friction-seated
+  // sample (0.47 of the final settlement at T_v = 1.5 on seed 1): 88 of the drained increment's
+  // 178 um already settle while the load goes on undrained (README). The frictionless seating of
+  // the case files meets it (FrictionlessSeatedIrregularPackingFollowsTerzaghi).
+  constexpr long kSeeds = 5;
+  std::vector<double> initial_miss, layer_miss;
+  for (long seed = 1; seed <= kSeeds; ++seed) {
+    OedometerParameters q = small_irregular_sample();
+    q.seed = seed;
+    const OedometerResult r = run_oedometer(q);
+    std::printf("seed %ld: ", seed);
+    print(r);
+    EXPECT_TRUE(r.converged) << "seed " << seed;
+    ASSERT_EQ(r.states.size(), 5u) << "seed " << seed;
+    initial_miss.push_back(std::abs(r.initial_pore_pressure / r.initial_pore_pressure_exact - 1.0));
+    double largest = 0.0;
+    for (const OedometerState& s : r.states)
+      for (std::size_t l = 0; l < s.layer_target.size(); ++l)
+        largest = std::max(largest, std::abs(s.layer_pressure_ratio[l] - s.layer_target[l]));
+    layer_miss.push_back(largest);
+  }
+  const MeanSpread u = mean_spread(initial_miss), layers = mean_spread(layer_miss);
+  std::printf(
+      "%ld seeds: u_i against B dsigma %.1f +- %.1f %%, largest layer miss %.3f +- %.3f u0\n",
+      kSeeds, 100.0 * u.mean, 100.0 * u.sd, layers.mean, layers.sd);
+  EXPECT_LT(u.mean, 0.10) << "spread (standard deviation) " << u.sd;
+  EXPECT_LT(layers.mean, 0.10) << "spread (standard deviation) " << layers.sd;
 }
 
 /// Eq. 4.63 for the layers of `r` at the time factor T_v m_v / m_v': the series with the

@@ -117,21 +117,3 @@ TEST(DissipationBisection, RejectsBadTargetsAndReportsWhenItCannotBracket) {
     EXPECT_NE(std::string(e.what()).find("did not bracket"), std::string::npos);
   }
 }
-
-TEST(WaterElementParameters, RejectsNonPositiveCompressibility) {
-  ParameterSchema schema;
-  WaterElementParameters::declare_parameters(schema);
-  ParameterValues values;
-  for (const auto& e : schema.entries())
-    values.set("Water elements/" + e.name, e.default_value);
-  WaterElementParameters p;
-  p.parse_parameters(values);
-  EXPECT_DOUBLE_EQ(p.water_compressibility, 4.5e-10);
-  values.set("Water elements/Water compressibility", "0");
-  try {
-    p.parse_parameters(values);
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_EQ(e.parameter(), "Water elements/Water compressibility");
-  }
-}

@@ -324,7 +324,7 @@ TEST(DarcyInput, ParametersRoundTrip) {
   EXPECT_EQ(g.n_theta, 18);
   EXPECT_EQ(g.n_z, 2);
   EXPECT_NEAR(f.permeability, 0.6 * kDarcy, 1e-20);
-  v.set("SPF/Darcy flow/viscosity", "-1");
+  v.set("Fluid/viscosity", "-1");
   EXPECT_THROW(f.parse_parameters(v), dem::InputError);
 }
 

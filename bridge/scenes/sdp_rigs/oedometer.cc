@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "dem/contact/contact_law.h"
+#include "dem/core/fluid.h"
 #include "dem/core/simulation.h"
 #include "dem/packing/box_sample.h"
 #include "dem/packing/radius_expansion.h"
@@ -478,8 +479,6 @@ void OedometerParameters::declare_parameters(ParameterSchema& s) {
                  "Normal stiffness k_s = 4 R E_c of one sphere (Table 4.4).");
   s.declare_real("wall stiffness", 7.0e5, 0.0, 1e15, "N/m",
                  "Wall normal stiffness (Table 4.4: 5 x the particle's); 0 is rigid.");
-  s.declare_real("water compressibility", 4.6e-10, 0.0, 1e-3, "1/Pa",
-                 "Compressibility C_w of the pore water (Table 4.4), > 0.");
   s.declare_real("seating stress", 1.0e4, 0.0, 1e10, "Pa", "Isotropic seating load.");
   s.declare_real("load increment", 1.0e5, 0.0, 1e10, "Pa",
                  "Vertical stress added undrained through the top wall.");
@@ -510,9 +509,6 @@ void OedometerParameters::declare_parameters(ParameterSchema& s) {
   s.declare_real("coupling tolerance", 1.0e-3, 0.0, 1.0, "1",
                  "Darcy grid: a step is converged when no layer's grid pressure changes by more "
                  "than this fraction of u_i between two passes.");
-  s.declare_real("viscosity", 1.0e-3, 1e-9, 1e6, "Pa s",
-                 "Darcy grid: fluid viscosity mu; the grid's permeability is k mu / gamma_w, so "
-                 "the flow depends on the hydraulic conductivity only.");
   s.declare_real("target tolerance", 0.005, 0.0, 1.0, "1",
                  "Relative tolerance on each layer's pore pressure ratio (Eq. 4.49).");
   s.declare_integer("target iterations", 40, 1, 10000,
@@ -520,7 +516,8 @@ void OedometerParameters::declare_parameters(ParameterSchema& s) {
   s.leave_subsection();
   // The test friction and the equilibrium controls have one home each, shared with the other
   // scenes.
-  ContactParameters::declare_friction(s);
+  ContactParameters::declare_rig_subset(s);
+  FluidParameters::declare_parameters(s);
   EquilibriumParameters::declare_parameters(s);
 }
 
@@ -543,7 +540,6 @@ void OedometerParameters::parse_parameters(const ParameterValues& given) {
   density = v.get_real("density");
   particle_stiffness = v.get_real("particle stiffness");
   wall_stiffness = v.get_real("wall stiffness");
-  water_compressibility = v.get_real("water compressibility");
   seating_stress = v.get_real("seating stress");
   load_increment = v.get_real("load increment");
   conductivity = v.get_real("hydraulic conductivity");
@@ -555,14 +551,15 @@ void OedometerParameters::parse_parameters(const ParameterValues& given) {
   grid_steps_per_interval = static_cast<int>(v.get_integer("grid steps per interval"));
   coupling_iterations = static_cast<int>(v.get_integer("coupling iterations"));
   coupling_tolerance = v.get_real("coupling tolerance");
-  viscosity = v.get_real("viscosity");
   target_tolerance = v.get_real("target tolerance");
   max_target_iterations = static_cast<int>(v.get_integer("target iterations"));
   friction = ContactParameters::parse_friction(given);
+  vector_pair_loop = ContactParameters::parse_pair_loop(given);
   equilibrium.parse_parameters(given);
-  if (!(water_compressibility > 0.0))
-    throw InputError(v.full_path("water compressibility"), format_number(water_compressibility),
-                     "a compressibility > 0 (water at 20 C: 4.5e-10 1/Pa)");
+  FluidParameters fluid;
+  fluid.parse_parameters(given);
+  water_compressibility = fluid.compressibility;
+  viscosity = fluid.viscosity;  // the grid's k = K mu / gamma_w: the flow follows K alone
   if (!(target_tolerance > 0.0))
     throw InputError(v.full_path("target tolerance"), format_number(target_tolerance), "> 0");
   if (!(seating_stress > 0.0))
@@ -595,6 +592,7 @@ OedometerResult run_oedometer(const OedometerParameters& q,
       progress(stage, fraction);
   };
   Simulation sim;
+  sim.set_batched_contacts(q.vector_pair_loop);
   OedometerResult result;
   OedometerLoop loop(sim, result, q.n_layers);
   const bool irregular = q.packing == "irregular";

@@ -69,7 +69,8 @@ struct OedometerParameters {
   double particle_stiffness = 1.4e5;       ///< N/m, Table 4.4
   double wall_stiffness = 7.0e5;           ///< N/m, 5 x particle (Table 4.4)
   double friction = 0.5;                   ///< during the test (Contact/friction)
-  double water_compressibility = 4.6e-10;  ///< 1/Pa
+  bool vector_pair_loop = true;            ///< dry contacts eight at a time (Contact/pair loop)
+  double water_compressibility = 4.6e-10;  ///< C_w (1/Pa), Fluid/compressibility (Table 4.4)
   double seating_stress = 1.0e4;           ///< Pa, isotropic seating load
   double load_increment = 1.0e5;           ///< Pa, vertical, undrained
   double conductivity = 1.0e-10;           ///< m/s, Table 4.5
@@ -86,7 +87,7 @@ struct OedometerParameters {
   int grid_steps_per_interval = 4;     ///< implicit Euler steps between two time factors
   int coupling_iterations = 10;        ///< fixed-stress passes per grid step, at most
   double coupling_tolerance = 1.0e-3;  ///< change of the grid's layer pressures / u_i
-  double viscosity = 1.0e-3;           ///< Pa s; the grid's k / mu is the conductivity / gamma_w
+  double viscosity = 1.0e-3;           ///< Pa s, Fluid/viscosity; the grid's k / mu is K / gamma_w
   double target_tolerance = 0.005;     ///< Eq. 4.49
   int max_target_iterations = 40;
   /// Tolerances and step limit of every DEM equilibrium ("Equilibrium"; the servo speed is the

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "dem/contact/contact_law.h"
+#include "dem/core/fluid.h"
 #include "dem/core/simulation.h"
 #include "dem/measure/measurement.h"
 #include "dem/packing/radius_expansion.h"
@@ -62,9 +63,6 @@ void TriaxialTestParameters::declare_parameters(ParameterSchema& s) {
                     "DEM steps over which one increment is applied (thesis: 2000).");
   s.declare_real("max axial strain", 0.12, 1e-9, 0.5, "1",
                  "The test ends at this axial strain (thesis: 12 %).");
-  s.declare_real("water compressibility", 3.0e-7, 1e-15, 1.0, "1/Pa",
-                 "Compressibility C_w of the pore fluid (thesis 5.3.2.2: 3.0e-7 m^2/N, chosen "
-                 "to match the laboratory pore pressure).");
   s.declare_selection("pore pressure source", "sample", {"sample", "measurement spheres"},
                       "Pore-volume change the water stiffness follows (Eq. 4.58-4.59): the whole "
                       "sample (walls and grains, Eq. 4.68-4.74), or the mean porosity of the two "
@@ -79,7 +77,8 @@ void TriaxialTestParameters::declare_parameters(ParameterSchema& s) {
   s.leave_subsection();
   // The test friction and the equilibrium controls have one home each, shared with the other
   // scenes.
-  ContactParameters::declare_friction(s);
+  ContactParameters::declare_rig_subset(s);
+  FluidParameters::declare_parameters(s);
   EquilibriumParameters::declare_parameters(s);
 }
 
@@ -104,13 +103,16 @@ void TriaxialTestParameters::parse_parameters(const ParameterValues& given) {
   vertical_stress = v.get_real("vertical stress");
   horizontal_stress = v.get_real("horizontal stress");
   friction = ContactParameters::parse_friction(given);
+  vector_pair_loop = ContactParameters::parse_pair_loop(given);
   equilibrium.parse_parameters(given);
   drainage =
       v.get_text("drainage") == "drained" ? TriaxialDrainage::drained : TriaxialDrainage::undrained;
   strain_increment = v.get_real("strain increment");
   steps_per_increment = v.get_integer("steps per increment");
   max_axial_strain = v.get_real("max axial strain");
-  water_compressibility = v.get_real("water compressibility");
+  FluidParameters fluid;
+  fluid.parse_parameters(given);
+  water_compressibility = fluid.compressibility;  // thesis 5.3.2.2: 3.0e-7, the lab's pore pressure
   pore_pressure_source = v.get_text("pore pressure source") == "measurement spheres"
                              ? PorePressureSource::measurement_spheres
                              : PorePressureSource::sample;
@@ -486,6 +488,7 @@ void TriaxialTest::State::update_water_stiffness(const TriaxialRecord& rec) {
 
 TriaxialTest::TriaxialTest(const TriaxialTestParameters& q) : s_(std::make_unique<State>(q)) {
   Simulation& sim = s_->sim;
+  sim.set_batched_contacts(q.vector_pair_loop);
   sim.contact().law = ContactLaw::linear;
   sim.contact().law_name = "linear";
   sim.contact().contact_modulus = q.contact_modulus;

@@ -66,6 +66,7 @@ struct TriaxialTestParameters {
   double contact_modulus = 5.5e7;      ///< E_c, k = 4 R E_c (Pa)
   double shear_normal_ratio = 1.0;     ///< ks / kn of grains and walls
   double friction = 0.3;               ///< grain friction during the test (Contact/friction)
+  bool vector_pair_loop = true;        ///< dry contacts eight at a time (Contact/pair loop)
   double wall_stiffness_factor = 0.1;  ///< wall kn / average grain kn
   bool gravity = false;                ///< 9.8 m/s^2 along -z
   double local_damping = 0.7;
@@ -85,7 +86,7 @@ struct TriaxialTestParameters {
   double strain_increment = 5.0e-4;  ///< axial strain per increment (1)
   long steps_per_increment = 2000;
   double max_axial_strain = 0.12;
-  double water_compressibility = 3.0e-7;  ///< C_w (1/Pa), thesis 5.3.2.2
+  double water_compressibility = 3.0e-7;  ///< C_w (1/Pa), Fluid/compressibility; thesis 5.3.2.2
   PorePressureSource pore_pressure_source = PorePressureSource::sample;
   double measurement_sphere_fraction = 0.8;  ///< sphere radius / min(R, H/4)
   double max_negative_modulus_ratio = 0.9;   ///< |E_w| / E_c allowed when E_w < 0

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "dem/contact/contact_law.h"
+#include "dem/core/fluid.h"
 #include "dem/core/simulation.h"
 #include "dem/packing/box_sample.h"
 #include "dem/packing/radius_expansion.h"
@@ -52,8 +53,6 @@ void UndrainedCompressionParameters::declare_parameters(ParameterSchema& s) {
   s.declare_real("preparation friction", 0.0, 0.0, 10.0, "1",
                  "Irregular packing: particle friction while the sample is compacted to the "
                  "seating stress (0 gives a dense sample); the test then uses Contact/friction.");
-  s.declare_real("water compressibility", 4.6e-10, 0.0, 1e-3, "1/Pa",
-                 "Compressibility C_w of the pore water (Table 4.1), > 0.");
   s.declare_real("seating stress", 0.0, 0.0, 1e10, "Pa",
                  "Isotropic stress of the seated sample, where undrained loading starts.");
   s.declare_real("calibration stress", 1.0e6, 0.0, 1e10, "Pa",
@@ -74,7 +73,8 @@ void UndrainedCompressionParameters::declare_parameters(ParameterSchema& s) {
   s.leave_subsection();
   // The test friction and the equilibrium controls have one home each, shared with the other
   // scenes.
-  ContactParameters::declare_friction(s);
+  ContactParameters::declare_rig_subset(s);
+  FluidParameters::declare_parameters(s);
   EquilibriumParameters::declare_parameters(s);
 }
 
@@ -95,7 +95,6 @@ void UndrainedCompressionParameters::parse_parameters(const ParameterValues& giv
   particle_stiffness = v.get_real("particle stiffness");
   wall_stiffness = v.get_real("wall stiffness");
   preparation_friction = v.get_real("preparation friction");
-  water_compressibility = v.get_real("water compressibility");
   seating_stress = v.get_real("seating stress");
   calibration_stress = v.get_real("calibration stress");
   load_increment = v.get_real("load increment");
@@ -104,10 +103,11 @@ void UndrainedCompressionParameters::parse_parameters(const ParameterValues& giv
   update_interval = v.get_integer("update interval");
   update_tolerance = v.get_real("update tolerance");
   friction = ContactParameters::parse_friction(given);
+  vector_pair_loop = ContactParameters::parse_pair_loop(given);
   equilibrium.parse_parameters(given);
-  if (!(water_compressibility > 0.0))
-    throw InputError(v.full_path("water compressibility"), format_number(water_compressibility),
-                     "a compressibility > 0 (water at 20 C: 4.5e-10 1/Pa)");
+  FluidParameters fluid;
+  fluid.parse_parameters(given);
+  water_compressibility = fluid.compressibility;
   if (!(calibration_stress > seating_stress))
     throw InputError(v.full_path("calibration stress"), format_number(calibration_stress),
                      "above the seating stress " + format_number(seating_stress) + " Pa");
@@ -153,6 +153,7 @@ UndrainedCompressionResult run_undrained_compression(
       progress(stage, fraction);
   };
   Simulation sim;
+  sim.set_batched_contacts(q.vector_pair_loop);
   sim.contact().law = ContactLaw::linear;
   sim.contact().law_name = "linear";
   sim.contact().contact_modulus = q.particle_stiffness / (4.0 * q.radius);  // Eq. 4.31
@@ -195,6 +196,9 @@ UndrainedCompressionResult run_undrained_compression(
   // Seating is isotropic in both vessels; the measured stages load the box on all six walls and
   // the cylinder through its platens only.
   bool seated_yet = false;
+  const auto loading_stress = [&] {
+    return cylinder ? axial_stress(sim, walls) : mean_wall_stress(sim, first);
+  };
   const auto equilibrate_for = [&](double stress, double stress_tolerance, double force_tolerance,
                                    long max_steps) {
     ConsolidationResult r;
@@ -209,24 +213,36 @@ UndrainedCompressionResult run_undrained_compression(
                                             force_tolerance, max_steps);
       r.converged = c.converged;
       r.steps = c.steps;
+      r.unbalanced_force_ratio = c.unbalanced_force_ratio;
     }
     return r;
   };
-  const auto equilibrate = [&](double stress, double stress_tolerance, double force_tolerance) {
+  // Says which stage missed its equilibrium and by how much, so that a step limit reached is
+  // told apart from a sample that fails.
+  const auto record_stage = [&](const std::string& stage, bool converged, long steps,
+                                double unbalanced, double target) {
+    result.converged = result.converged && converged;
+    if (converged)
+      return;
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "%s: %ld steps, unbalanced-force ratio %.3g, loading stress %.6g of %.6g Pa",
+                  stage.c_str(), steps, unbalanced, loading_stress(), target);
+    result.unconverged_stages.emplace_back(text);
+  };
+  const auto equilibrate = [&](const std::string& stage, double stress, double stress_tolerance,
+                               double force_tolerance) {
     const ConsolidationResult r =
         equilibrate_for(stress, stress_tolerance, force_tolerance, q.equilibrium.max_steps);
-    result.converged = result.converged && r.converged;
+    record_stage(stage, r.converged, r.steps, r.unbalanced_force_ratio, stress);
     return r;
-  };
-  const auto loading_stress = [&] {
-    return cylinder ? axial_stress(sim, walls) : mean_wall_stress(sim, first);
   };
   const auto volumes = [&] { return vessel_sample_volumes(sim, walls); };
 
   // 1. Seating (solid only), to the thesis's 1 % unbalanced-force criterion; the stages that are
   // measured go to the tighter tolerances.
   if (q.seating_stress > 0.0)
-    equilibrate(q.seating_stress, std::max(0.01, q.equilibrium.stress_tolerance),
+    equilibrate("seating", q.seating_stress, std::max(0.01, q.equilibrium.stress_tolerance),
                 std::max(0.01, q.equilibrium.unbalanced_force_tolerance));
   seated_yet = true;
   sim.set_friction(q.friction);
@@ -241,7 +257,7 @@ UndrainedCompressionResult run_undrained_compression(
 
   // 2. Drained increment: C_s (Eq. 4.50-4.51) and the water stiffness (Eq. 4.30).
   result.time_step_solid = sim.time_step();
-  equilibrate(q.calibration_stress, q.equilibrium.stress_tolerance,
+  equilibrate("drained increment", q.calibration_stress, q.equilibrium.stress_tolerance,
               q.equilibrium.unbalanced_force_tolerance);
   const SampleVolumes drained = volumes();
   const double strain = (seated.total - drained.total) / seated.total;
@@ -279,19 +295,20 @@ UndrainedCompressionResult run_undrained_compression(
     return average_stresses(measure_particle_stresses(sim, water, volumes().porosity()))
         .pore_pressure;
   };
-  const auto equilibrate_undrained = [&](double stress) {
+  const auto equilibrate_undrained = [&](int k, double stress) {
     driver.equilibrate = [&, stress](long budget) {
       return equilibrate_for(stress, q.equilibrium.stress_tolerance,
                              q.equilibrium.unbalanced_force_tolerance, budget);
     };
     const FollowingResult f = undrained_step_following_pore_volume(water, following, driver);
-    result.converged = result.converged && f.converged;
+    record_stage("undrained step " + std::to_string(k), f.converged, f.steps,
+                 sim.unbalanced_force_ratio(), stress);
     return f;
   };
   for (int k = 1; k <= n_steps; ++k) {
     UndrainedStep step;
     step.virtual_modulus = water.virtual_modulus();
-    const FollowingResult r = equilibrate_undrained(targets[static_cast<std::size_t>(k - 1)]);
+    const FollowingResult r = equilibrate_undrained(k, targets[static_cast<std::size_t>(k - 1)]);
     step.steps = r.steps;
     step.converged = r.converged;
     step.updates_within = r.updates;

@@ -47,8 +47,9 @@ struct UndrainedCompressionParameters {
   double particle_stiffness = 1.4e7;       ///< k_s of a sphere (N/m), Table 4.1
   double wall_stiffness = 7.0e7;           ///< N/m
   double friction = 0.5;                   ///< during the test (Contact/friction)
+  bool vector_pair_loop = true;            ///< dry contacts eight at a time (Contact/pair loop)
   double preparation_friction = 0.0;       ///< irregular: while the sample is compacted
-  double water_compressibility = 4.6e-10;  ///< C_w (1/Pa)
+  double water_compressibility = 4.6e-10;  ///< C_w (1/Pa), Fluid/compressibility (Table 4.1)
   double seating_stress = 0.0;             ///< Pa
   double calibration_stress = 1.0e6;       ///< Pa, end of the drained increment
   double load_increment = 1.0e6;           ///< Pa, undrained steps after the first
@@ -93,6 +94,9 @@ struct UndrainedCompressionResult {
   double error_against_stress = 0.0;
   double error_against_strain = 0.0;
   bool converged = true;  ///< every stage reached equilibrium
+  /// The stages that ended at their step limit, each with its steps, its unbalanced-force ratio
+  /// and the loading stress against its target ("drained increment: 400000 steps, ...").
+  std::vector<std::string> unconverged_stages;
 };
 
 /// Runs the test; `progress(stage, fraction)` is told after each stage when given.
