@@ -54,6 +54,11 @@ void SandingTest::declare_parameters(dealii::ParameterHandler& prm) {
                     "state.");
   prm.declare_entry("profile rings", "8", Integer(2, 1000),
                     "Rings of measurement sectors between the well and the outer wall.");
+  prm.declare_entry("profile ring growth", "1", Double(1.0, 3.0),
+                    "Width of each profile ring over the width of the one inside it: 1 gives "
+                    "rings of equal width; above 1 grades them towards the well, where the "
+                    "plastic zone is a few grains thick (1.2 with 18 rings makes the first ring "
+                    "0.14 times as wide as a uniform ring). Units: 1.");
   prm.declare_entry("profile sectors", "12", Integer(1, 1000), "Sectors per ring.");
   prm.declare_entry("profile margin", "0", Double(0.0, 1e3),
                     "Band next to the well and the outer wall left out of the profile. Units: m.");
@@ -83,6 +88,7 @@ void SandingTest::parse_parameters(const dealii::ParameterHandler& const_prm) {
   drilling_ramp_steps = prm.get_integer("drilling ramp steps");
   flow = prm.get_bool("flow");
   profile_rings = static_cast<int>(prm.get_integer("profile rings"));
+  profile_ring_growth = prm.get_double("profile ring growth");
   profile_sectors = static_cast<int>(prm.get_integer("profile sectors"));
   profile_margin = prm.get_double("profile margin");
   threads = static_cast<int>(prm.get_integer("threads"));

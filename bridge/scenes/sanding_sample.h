@@ -41,6 +41,7 @@ struct SandingTest {
   double servo_max_velocity = 1.0;  ///< m/s
   bool flow = true;                 ///< couple the Darcy flow after the dry state
   int profile_rings = 8;
+  double profile_ring_growth = 1.0;  ///< width of a ring over the one inside it
   int profile_sectors = 12;
   double profile_margin = 0.0;  ///< m kept free of rings next to the walls
   int threads = 1;

@@ -16,12 +16,22 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace
 
+std::vector<double> ring_edges(double r0, double r1, int n, double growth) {
+  std::vector<double> edges{r0};
+  const double first =
+      growth == 1.0 ? (r1 - r0) / n : (r1 - r0) * (growth - 1.0) / (std::pow(growth, n) - 1.0);
+  double width = first;
+  for (int k = 0; k < n; ++k, width *= growth)
+    edges.push_back(k + 1 == n ? r1 : edges.back() + width);
+  return edges;
+}
+
 Profile measure_profile(const dem::Simulation& sim, const SampleFrame& f, double outer_radius,
                         const SandingTest& t, const spf::DarcyFlow* flow) {
   Profile p;
-  const double r0 = t.well_radius + t.profile_margin;
-  const double r1 = outer_radius - t.profile_margin;
-  const double dr = (r1 - r0) / t.profile_rings;
+  const std::vector<double> edges =
+      ring_edges(t.well_radius + t.profile_margin, outer_radius - t.profile_margin, t.profile_rings,
+                 t.profile_ring_growth);
   const double dtheta = 2.0 * kPi / t.profile_sectors;
   for (int ring = 0; ring < t.profile_rings; ++ring) {
     double sr = 0.0, st = 0.0, phi = 0.0;
@@ -29,8 +39,8 @@ Profile measure_profile(const dem::Simulation& sim, const SampleFrame& f, double
     for (int k = 0; k < t.profile_sectors; ++k) {
       dem::CylindricalSector s;
       s.origin = {f.axis_x, f.axis_y, 0.0};
-      s.r_inner = r0 + ring * dr;
-      s.r_outer = s.r_inner + dr;
+      s.r_inner = edges[static_cast<std::size_t>(ring)];
+      s.r_outer = edges[static_cast<std::size_t>(ring) + 1];
       s.theta_begin = k * dtheta;
       s.theta_end = s.theta_begin + dtheta;
       s.z_bottom = f.bottom;
@@ -44,8 +54,11 @@ Profile measure_profile(const dem::Simulation& sim, const SampleFrame& f, double
       phi += m.porosity;
       n += m.n_particles;
     }
-    const double rm = r0 + (ring + 0.5) * dr;
+    const double rm =
+        0.5 * (edges[static_cast<std::size_t>(ring)] + edges[static_cast<std::size_t>(ring) + 1]);
     p.r.push_back(rm);
+    p.width.push_back(edges[static_cast<std::size_t>(ring) + 1] -
+                      edges[static_cast<std::size_t>(ring)]);
     p.sigma_r.push_back(sr / t.profile_sectors);
     p.sigma_theta.push_back(st / t.profile_sectors);
     p.porosity.push_back(phi / t.profile_sectors);
@@ -62,12 +75,16 @@ double peak_radius(const Profile& p) {
   const std::size_t k = static_cast<std::size_t>(it - p.sigma_theta.begin());
   if (k == 0 || k + 1 == p.r.size())
     return p.r[k];
+  const double x0 = p.r[k - 1], x1 = p.r[k], x2 = p.r[k + 1];
   const double y0 = p.sigma_theta[k - 1], y1 = p.sigma_theta[k], y2 = p.sigma_theta[k + 1];
-  const double h = p.r[k + 1] - p.r[k];
-  const double curvature = y0 - 2.0 * y1 + y2;
-  if (!(curvature < 0.0))
-    return p.r[k];
-  return p.r[k] + 0.5 * h * (y0 - y2) / curvature;
+  // The parabola through the three points, y = a (x - x1)^2 + b (x - x1) + y1: its vertex is at
+  // x1 - b / (2 a), a maximum when a < 0.
+  const double left = (y1 - y0) / (x1 - x0), right = (y2 - y1) / (x2 - x1);
+  const double a = (right - left) / (x2 - x0);
+  if (!(a < 0.0))
+    return x1;
+  const double b = left + a * (x1 - x0);  // the slope at x1
+  return x1 - b / (2.0 * a);
 }
 
 EnvelopeRadius envelope_radius(const Profile& p, double well_radius, double cohesion,
@@ -76,10 +93,13 @@ EnvelopeRadius envelope_radius(const Profile& p, double well_radius, double cohe
   const double c0 = 2.0 * cohesion * std::sqrt(q);
   const auto excess = [&](std::size_t k) { return p.sigma_theta[k] - (q * p.sigma_r[k] + c0); };
   EnvelopeRadius e;
-  e.uncertainty = p.r.size() > 1 ? 0.5 * (p.r[1] - p.r[0]) : 0.0;
   std::size_t k = 0;
   while (k < p.r.size() && excess(k) >= 0.0)
     ++k;
+  if (p.r.size() > 1) {
+    const std::size_t outer = std::clamp<std::size_t>(k, 1, p.r.size() - 1);
+    e.uncertainty = 0.5 * (p.r[outer] - p.r[outer - 1]);
+  }
   if (k == 0) {
     e.radius = well_radius;
   } else if (k == p.r.size()) {
@@ -130,9 +150,11 @@ ProfileComparison report_profile(RunContext& context, const std::string& name,
   if (n_elastic > 0)
     c.elastic_sigma_theta_mean_error /= static_cast<double>(n_elastic);
   if (loads) {
-    const double dr = (loads->outer_radius - loads->inner_radius) / static_cast<double>(p.r.size());
+    const double uniform =
+        (loads->outer_radius - loads->inner_radius) / static_cast<double>(p.r.size());
     double hoop = 0.0, exact = loads->outer_effective * loads->outer_radius;
     for (std::size_t k = 0; k < p.r.size(); ++k) {
+      const double dr = p.width.size() == p.r.size() ? p.width[k] : uniform;
       hoop += p.sigma_theta[k] * dr;
       exact += p.r[k] * (1.0 - p.porosity[k]) * p.pressure_gradient[k] * dr;
     }

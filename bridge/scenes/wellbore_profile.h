@@ -29,15 +29,23 @@ struct Profile {
   std::vector<double> r, sigma_r, sigma_theta, porosity, pressure;
   std::vector<double> pressure_gradient;  ///< dp/dr at the ring (Pa/m)
   std::vector<std::size_t> particles;
+  /// Radial width of each ring (m); empty for a profile sampled at points (the far field's).
+  std::vector<double> width;
 };
 
-/// Rings from R_w + margin to `outer_radius` - margin (m), over the sample's height; pressures
-/// from the flow grid when one is given.
+/// The n + 1 ring edges from r0 to r1 (m), each ring `growth` times as wide as the one inside
+/// it (1: uniform), so that the rings are finest at the hole, where the plastic zone is a few
+/// grains thick: w_k = w_0 g^k, w_0 = (r1 - r0) (g - 1) / (g^n - 1).
+std::vector<double> ring_edges(double r0, double r1, int n, double growth);
+
+/// Rings from R_w + margin to `outer_radius` - margin (m), over the sample's height, graded by
+/// Sanding test/profile ring growth; pressures from the flow grid when one is given.
 Profile measure_profile(const dem::Simulation& sim, const SampleFrame& frame, double outer_radius,
                         const SandingTest& test, const spf::DarcyFlow* flow);
 
 /// Location of the sigma_theta peak (section 3.3.3: the plastic zone reaches from the wall to
-/// it), refined by the vertex of the parabola through the peak ring and its neighbours.
+/// it), refined by the vertex of the parabola through the peak ring and its neighbours (at
+/// their own radii, which graded rings space unevenly).
 double peak_radius(const Profile& profile);
 
 /// A second, independent measure of the plastic radius: where the measured effective stresses
@@ -45,12 +53,13 @@ double peak_radius(const Profile& profile);
 /// f = sigma'_theta - (q sigma'_r + C_0), q = tan^2(pi/4 + phi/2), C_0 = 2 c sqrt(q) (the
 /// yield condition of Risnes et al. 1982, Eq. 3.24's plastic zone; compression positive). The
 /// rings from the hole outwards up to the first one with f < 0 are on the envelope; the radius
-/// is where f, linear between that ring and the one before, is zero. The uncertainty is half a
-/// ring width. The hole's radius when the first ring is already inside the envelope; the last
-/// ring's radius when no ring is (the plastic zone reaches beyond the profile).
+/// is where f, linear between that ring and the one before, is zero. The uncertainty is half the
+/// spacing of the two rings the radius falls between. The hole's radius when the first ring is
+/// already inside the envelope; the last ring's radius when no ring is (the plastic zone reaches
+/// beyond the profile).
 struct EnvelopeRadius {
   double radius = 0.0;       ///< m
-  double uncertainty = 0.0;  ///< m, half the ring spacing
+  double uncertainty = 0.0;  ///< m, half the spacing of the rings around the radius
   bool beyond_profile = false;
 };
 EnvelopeRadius envelope_radius(const Profile& profile, double well_radius, double cohesion,

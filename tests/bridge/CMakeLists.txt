@@ -3,6 +3,7 @@ add_executable(test_bridge
   test_risnes.cc
   test_run_context.cc
   test_sanding_output.cc
+  test_wellbore_profile.cc
 )
 target_link_libraries(test_bridge PRIVATE sandbridge_bridge GTest::gtest_main sandbridge_warnings)
 gtest_discover_tests(test_bridge DISCOVERY_TIMEOUT 60)
