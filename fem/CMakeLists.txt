@@ -2,6 +2,15 @@
 add_library(sandbridge_fem
   parameters.cc
   biot_solver.cc
+  biot_mesh.cc
+  biot_dofs.cc
+  biot_assembly.cc
+  biot_linear_solver.cc
+  biot_plasticity.cc
+  biot_locate.cc
+  biot_interface.cc
+  biot_postprocess.cc
+  biot_output.cc
   angular_interpolant.cc
   material/linear_poroelastic.cc
   material/mohr_coulomb.cc
