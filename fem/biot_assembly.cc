@@ -2,8 +2,8 @@
 // (its sign flipped, for a positive pressure block) with the weights of storage, coupling and
 // flow that select a steady, undrained or implicit Euler solve; boundary tractions and fluxes,
 // body force, fluid source, point forces and platen forces; for the iterative solver the
-// block-diagonal preconditioner matrix; and with plasticity the plastic stress at every quadrature
-// point (the initial stress, or the consistent tangent and the Newton right-hand side).
+// block-diagonal preconditioner matrix; and with plasticity each quadrature point's stress on the
+// right-hand side and, under Newton, its consistent tangent (plastic_contribution).
 
 #include "fem/biot_solver_impl.h"
 
@@ -32,16 +32,6 @@ Voigt effective_in_situ(const MaterialParameters& mat, const InitialState& init)
   return {{-init.sigma_H + ap, -init.sigma_h + ap, -init.sigma_v + ap, 0.0, 0.0, 0.0}};
 }
 
-/// sigma_0' + C : eps for a 3D strain in Voigt order (tensor shear components).
-Voigt elastic_trial(const Voigt& s0_eff, const Voigt& eps, double lambda, double shear) {
-  const double tr = eps[0] + eps[1] + eps[2];
-  Voigt out;
-  for (int k = 0; k < 6; ++k) {
-    out[k] = s0_eff[k] + 2.0 * shear * eps[k] + (k < 3 ? lambda * tr : 0.0);
-  }
-  return out;
-}
-
 template <int dim>
 Voigt strain_voigt(const SymmetricTensor<2, dim>& e) {
   Voigt v{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
@@ -54,6 +44,21 @@ Voigt strain_voigt(const SymmetricTensor<2, dim>& e) {
     v[5] = e[1][dim - 1];
   }
   return v;
+}
+
+/// A stress in Voigt order as a symmetric tensor: its in-plane part in 2D.
+template <int dim>
+SymmetricTensor<2, dim> stress_tensor(const Voigt& v) {
+  SymmetricTensor<2, dim> t;
+  t[0][0] = v[0];
+  t[1][1] = v[1];
+  t[0][1] = v[3];
+  if (dim == 3) {
+    t[dim - 1][dim - 1] = v[2];
+    t[0][dim - 1] = v[4];
+    t[1][dim - 1] = v[5];
+  }
+  return t;
 }
 
 /// a : D : b for strains in Voigt order (tensor shear components): the shear entries count twice
@@ -71,6 +76,69 @@ double voigt_contract(const Voigt& a, const VoigtMatrix& d, const Voigt& b) {
     out += (k < 3 ? 1.0 : 2.0) * a[k] * db;
   }
   return out;
+}
+
+/// The boundary conditions on face f of a cell, added to its right-hand side: the traction
+/// (normal stress, in-situ stress or traction vector) on the momentum balance, and the outward
+/// flux on the mass balance, weighted like the flow term.
+template <int dim>
+void add_boundary_terms(const BoundaryConditions& boundary,
+                        const typename DoFHandler<dim>::active_cell_iterator& cell,
+                        const unsigned int f, const SymmetricTensor<2, dim>& sigma0,
+                        const double c_flow, FEFaceValues<dim>& fe_face_values,
+                        Vector<double>& cell_rhs) {
+  const FEValuesExtractors::Vector u_ex(0);
+  const FEValuesExtractors::Scalar p_ex(dim);
+  const unsigned int dofs_per_cell = fe_face_values.dofs_per_cell;
+  const unsigned int n_fq = fe_face_values.n_quadrature_points;
+  const auto bid = static_cast<BoundaryId>(cell->face(f)->boundary_id());
+  for (const auto& c : boundary.mechanical) {
+    if (c.boundary != bid ||
+        (c.type != MechanicalType::normal_stress && c.type != MechanicalType::in_situ &&
+         c.type != MechanicalType::traction)) {
+      continue;
+    }
+    fe_face_values.reinit(cell, f);
+    for (unsigned int q = 0; q < n_fq; ++q) {
+      const Tensor<1, dim> n = fe_face_values.normal_vector(q);
+      Tensor<1, dim> t;
+      if (c.type == MechanicalType::normal_stress) {
+        const double sigma_n =
+            c.normal_stress_function
+                ? c.normal_stress_function(to_array(fe_face_values.quadrature_point(q)))
+                : c.value;
+        t = -sigma_n * n;
+      } else if (c.type == MechanicalType::in_situ) {
+        t = sigma0 * n;
+      } else if (c.traction_function) {
+        const auto v = c.traction_function(to_array(fe_face_values.quadrature_point(q)));
+        for (int d = 0; d < dim; ++d) {
+          t[d] = v[d];
+        }
+      } else {
+        for (int d = 0; d < dim; ++d) {
+          t[d] = c.vector[d];
+        }
+      }
+      for (unsigned int i = 0; i < dofs_per_cell; ++i) {
+        cell_rhs(i) += (t * fe_face_values[u_ex].value(i, q)) * fe_face_values.JxW(q);
+      }
+    }
+  }
+  for (const auto& c : boundary.hydraulic) {
+    if (c.boundary != bid || c.type != HydraulicType::flux) {
+      continue;
+    }
+    // Outward flux q_n: the boundary term int_G q_n w of the (sign-flipped) mass balance.
+    fe_face_values.reinit(cell, f);
+    for (unsigned int q = 0; q < n_fq; ++q) {
+      const double q_n =
+          c.flux_function ? c.flux_function(to_array(fe_face_values.quadrature_point(q))) : c.value;
+      for (unsigned int i = 0; i < dofs_per_cell; ++i) {
+        cell_rhs(i) -= c_flow * q_n * fe_face_values[p_ex].value(i, q) * fe_face_values.JxW(q);
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -101,7 +169,6 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
       update_values | update_normal_vectors | update_quadrature_points | update_JxW_values);
   const unsigned int dofs_per_cell = fe->n_dofs_per_cell();
   const unsigned int n_q = quadrature.size();
-  const unsigned int n_fq = face_quadrature.size();
   FullMatrix<double> cell_matrix(dofs_per_cell, dofs_per_cell);
   Vector<double> cell_rhs(dofs_per_cell);
   std::vector<types::global_dof_index> dof_indices(dofs_per_cell);
@@ -145,60 +212,18 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
       fe_values[u_ex].get_function_symmetric_gradients(solution, eps_now);
     }
     for (unsigned int q = 0; q < n_q; ++q) {
-      // Plasticity. Initial-stress iteration: the plastic stress tau = C : eps_p of the current
-      // iterate enters the right-hand side; the matrix stays elastic. Newton: the skeleton's
-      // stress sigma'(eps) = return(trial) is linearised about the iterate eps_k,
-      //   sigma'(eps) ~ sigma'(eps_k) + D (eps - eps_k),  D = d sigma' / d eps (consistent),
-      // so the matrix takes D and the right-hand side the stress
-      //   tau_N = D eps_k + sigma'_0 - sigma'(eps_k)
-      // in place of tau (with D = C, tau_N = tau: an elastic point enters both alike).
+      // Plasticity: the stress that the plastic strain puts on the right-hand side and, under
+      // Newton at a yielding point, the consistent tangent D in place of C (plastic_contribution).
       SymmetricTensor<2, dim> tau_q;
       bool tangent_q = false;
       VoigtMatrix tangent{};
       if (plastic) {
-        const std::size_t idx = cell->active_cell_index() * n_q + q;
-        const Voigt eps_k = strain_voigt<dim>(eps_now[q]);
-        const Voigt trial_total =
-            elastic_trial(s0_eff, eps_k, coef.lame_lambda[q], coef.shear_modulus[q]);
-        Voigt trial = trial_total;
-        for (int c = 0; c < 6; ++c) {
-          trial[c] -= tau_committed[idx][c];
-        }
-        Voigt ret;
-        if (newton) {
-          const MohrCoulombResult r = mohr_coulomb_return_with_tangent(trial, mc);
-          ret = r.stress;
-          tangent_q = r.type != MohrCoulombReturnType::elastic;
-          if (tangent_q) {
-            tangent = mohr_coulomb_algorithmic_tangent(r.dstress_dtrial, coef.lame_lambda[q],
-                                                       coef.shear_modulus[q]);
-          }
-        } else {
-          bool yielded = false;
-          ret = mohr_coulomb_return(trial, mc, yielded);
-        }
-        Voigt& tau = tau_iter[idx];
-        for (int c = 0; c < 6; ++c) {
-          tau[c] = trial_total[c] - ret[c];
-        }
-        Voigt rhs_stress = tau;
-        if (tangent_q) {
-          for (int k = 0; k < 6; ++k) {
-            double d_eps = 0.0;
-            for (int l = 0; l < 6; ++l) {
-              d_eps += tangent[k][l] * eps_k[l];
-            }
-            rhs_stress[k] = d_eps + s0_eff[k] - ret[k];
-          }
-        }
-        tau_q[0][0] = rhs_stress[0];
-        tau_q[1][1] = rhs_stress[1];
-        tau_q[0][1] = rhs_stress[3];
-        if (dim == 3) {
-          tau_q[dim - 1][dim - 1] = rhs_stress[2];
-          tau_q[0][dim - 1] = rhs_stress[4];
-          tau_q[1][dim - 1] = rhs_stress[5];
-        }
+        const PlasticContribution point =
+            plastic_contribution(cell->active_cell_index() * n_q + q, strain_voigt<dim>(eps_now[q]),
+                                 coef.lame_lambda[q], coef.shear_modulus[q], mc, s0_eff, newton);
+        tau_q = stress_tensor<dim>(point.stress);
+        tangent_q = point.consistent_tangent;
+        tangent = point.tangent;
       }
       for (unsigned int k = 0; k < dofs_per_cell; ++k) {
         eps[k] = fe_values[u_ex].symmetric_gradient(k, q);
@@ -253,55 +278,7 @@ void BiotSolver<dim>::Impl::assemble(double c_storage, double c_coupling, double
       if (!cell->face(f)->at_boundary()) {
         continue;
       }
-      const auto bid = static_cast<BoundaryId>(cell->face(f)->boundary_id());
-      for (const auto& c : prm.boundary.mechanical) {
-        if (c.boundary != bid ||
-            (c.type != MechanicalType::normal_stress && c.type != MechanicalType::in_situ &&
-             c.type != MechanicalType::traction)) {
-          continue;
-        }
-        fe_face_values.reinit(cell, f);
-        for (unsigned int q = 0; q < n_fq; ++q) {
-          const Tensor<1, dim> n = fe_face_values.normal_vector(q);
-          Tensor<1, dim> t;
-          if (c.type == MechanicalType::normal_stress) {
-            const double sigma_n =
-                c.normal_stress_function
-                    ? c.normal_stress_function(to_array(fe_face_values.quadrature_point(q)))
-                    : c.value;
-            t = -sigma_n * n;
-          } else if (c.type == MechanicalType::in_situ) {
-            t = sigma0 * n;
-          } else if (c.traction_function) {
-            const auto v = c.traction_function(to_array(fe_face_values.quadrature_point(q)));
-            for (int d = 0; d < dim; ++d) {
-              t[d] = v[d];
-            }
-          } else {
-            for (int d = 0; d < dim; ++d) {
-              t[d] = c.vector[d];
-            }
-          }
-          for (unsigned int i = 0; i < dofs_per_cell; ++i) {
-            cell_rhs(i) += (t * fe_face_values[u_ex].value(i, q)) * fe_face_values.JxW(q);
-          }
-        }
-      }
-      for (const auto& c : prm.boundary.hydraulic) {
-        if (c.boundary != bid || c.type != HydraulicType::flux) {
-          continue;
-        }
-        // Outward flux q_n: the boundary term int_G q_n w of the (sign-flipped) mass balance.
-        fe_face_values.reinit(cell, f);
-        for (unsigned int q = 0; q < n_fq; ++q) {
-          const double q_n = c.flux_function
-                                 ? c.flux_function(to_array(fe_face_values.quadrature_point(q)))
-                                 : c.value;
-          for (unsigned int i = 0; i < dofs_per_cell; ++i) {
-            cell_rhs(i) -= c_flow * q_n * fe_face_values[p_ex].value(i, q) * fe_face_values.JxW(q);
-          }
-        }
-      }
+      add_boundary_terms(prm.boundary, cell, f, sigma0, c_flow, fe_face_values, cell_rhs);
     }
     cell->get_dof_indices(dof_indices);
     if (assemble_matrix) {

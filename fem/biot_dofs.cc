@@ -178,7 +178,11 @@ void BiotSolver<dim>::Impl::setup_constraints() {
     }
   }
   constraints.close();
+  reinit_matrices();
+}
 
+template <int dim>
+void BiotSolver<dim>::Impl::reinit_matrices() {
   // The factorisation refers to the matrix: release it before the matrix is rebuilt.
   direct.reset();
   amg_u.reset();
@@ -204,10 +208,11 @@ void BiotSolver<dim>::Impl::setup_constraints() {
   factorized = false;
 }
 
-#define SANDBRIDGE_BIOT_INSTANTIATE(dim)                    \
-  template void BiotSolver<dim>::Impl::setup();             \
-  template void BiotSolver<dim>::Impl::setup_constraints(); \
-  template void BiotSolver<dim>::Impl::pin_rigid_body_modes();
+#define SANDBRIDGE_BIOT_INSTANTIATE(dim)                       \
+  template void BiotSolver<dim>::Impl::setup();                \
+  template void BiotSolver<dim>::Impl::setup_constraints();    \
+  template void BiotSolver<dim>::Impl::pin_rigid_body_modes(); \
+  template void BiotSolver<dim>::Impl::reinit_matrices();
 SANDBRIDGE_BIOT_FOR_EACH_DIM(SANDBRIDGE_BIOT_INSTANTIATE)
 #undef SANDBRIDGE_BIOT_INSTANTIATE
 

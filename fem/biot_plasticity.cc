@@ -1,20 +1,86 @@
-// The Mohr-Coulomb solves of BiotSolver: the initial-stress (fixed-point) iteration with Aitken
-// relaxation, Newton's iteration on the consistent tangent, and the loading path whose failed
-// increments are cut in half. The return mapping and its tangent are fem/material/mohr_coulomb;
-// assemble() applies them at the quadrature points.
+// Mohr-Coulomb plasticity in BiotSolver: at a quadrature point the return of the trial stress
+// and its linearisation (plastic_contribution, which assemble() calls); over the mesh the
+// initial-stress (fixed-point) iteration with Aitken relaxation and Newton's iteration on the
+// consistent tangent; and the loading path whose failed increments are cut in half. The return
+// mapping and its derivative themselves are fem/material/mohr_coulomb.
 
 #include "fem/biot_solver_impl.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "fem/material/mohr_coulomb.h"
+
 namespace sandbridge::fem {
 
 using namespace dealii;
 using namespace detail;
+
+namespace {
+
+/// sigma_0' + C : eps for a 3D strain in Voigt order (tensor shear components).
+Voigt elastic_trial(const Voigt& s0_eff, const Voigt& eps, double lambda, double shear) {
+  const double tr = eps[0] + eps[1] + eps[2];
+  Voigt out;
+  for (int k = 0; k < 6; ++k) {
+    out[k] = s0_eff[k] + 2.0 * shear * eps[k] + (k < 3 ? lambda * tr : 0.0);
+  }
+  return out;
+}
+
+}  // namespace
+
+template <int dim>
+PlasticContribution BiotSolver<dim>::Impl::plastic_contribution(std::size_t point,
+                                                                const Voigt& eps_k, double lambda,
+                                                                double shear,
+                                                                const MohrCoulombProperties& mc,
+                                                                const Voigt& s0_eff, bool newton) {
+  // Initial-stress iteration: the plastic stress tau = C : eps_p of the current iterate enters
+  // the right-hand side; the matrix stays elastic. Newton: the skeleton's stress
+  // sigma'(eps) = return(trial) is linearised about the iterate eps_k,
+  //   sigma'(eps) ~ sigma'(eps_k) + D (eps - eps_k),  D = d sigma' / d eps (consistent),
+  // so the matrix takes D and the right-hand side the stress
+  //   tau_N = D eps_k + sigma'_0 - sigma'(eps_k)
+  // in place of tau (with D = C, tau_N = tau: an elastic point enters both alike).
+  PlasticContribution out;
+  const Voigt trial_total = elastic_trial(s0_eff, eps_k, lambda, shear);
+  Voigt trial = trial_total;
+  for (int c = 0; c < 6; ++c) {
+    trial[c] -= tau_committed[point][c];
+  }
+  Voigt ret;
+  if (newton) {
+    const MohrCoulombResult r = mohr_coulomb_return_with_tangent(trial, mc);
+    ret = r.stress;
+    out.consistent_tangent = r.type != MohrCoulombReturnType::elastic;
+    if (out.consistent_tangent) {
+      out.tangent = mohr_coulomb_algorithmic_tangent(r.dstress_dtrial, lambda, shear);
+    }
+  } else {
+    bool yielded = false;
+    ret = mohr_coulomb_return(trial, mc, yielded);
+  }
+  Voigt& tau = tau_iter[point];
+  for (int c = 0; c < 6; ++c) {
+    tau[c] = trial_total[c] - ret[c];
+  }
+  out.stress = tau;
+  if (out.consistent_tangent) {
+    for (int k = 0; k < 6; ++k) {
+      double d_eps = 0.0;
+      for (int l = 0; l < 6; ++l) {
+        d_eps += out.tangent[k][l] * eps_k[l];
+      }
+      out.stress[k] = d_eps + s0_eff[k] - ret[k];
+    }
+  }
+  return out;
+}
 
 template <int dim>
 void BiotSolver<dim>::Impl::step_fixed_point(double c_storage, double c_coupling, double c_flow) {
@@ -190,10 +256,13 @@ LoadPathStatistics BiotSolver<dim>::solve_load_path(
   return stats;
 }
 
-#define SANDBRIDGE_BIOT_INSTANTIATE(dim)                                         \
-  template void BiotSolver<dim>::Impl::step_fixed_point(double, double, double); \
-  template void BiotSolver<dim>::Impl::step_newton(double, double, double);      \
-  template LoadPathStatistics BiotSolver<dim>::solve_load_path(                  \
+#define SANDBRIDGE_BIOT_INSTANTIATE(dim)                                                     \
+  template PlasticContribution BiotSolver<dim>::Impl::plastic_contribution(                  \
+      std::size_t, const Voigt&, double, double, const MohrCoulombProperties&, const Voigt&, \
+      bool);                                                                                 \
+  template void BiotSolver<dim>::Impl::step_fixed_point(double, double, double);             \
+  template void BiotSolver<dim>::Impl::step_newton(double, double, double);                  \
+  template LoadPathStatistics BiotSolver<dim>::solve_load_path(                              \
       const std::function<BoundaryConditions(double)>&, unsigned int, bool);
 SANDBRIDGE_BIOT_FOR_EACH_DIM(SANDBRIDGE_BIOT_INSTANTIATE)
 #undef SANDBRIDGE_BIOT_INSTANTIATE

@@ -4,9 +4,10 @@
 //   biot_solver.cc         construction, loading, time stepping, state, statistics
 //   biot_mesh.cc           annulus, quarter annulus and column meshes; named boundary ids
 //   biot_dofs.cc           finite element, dof numbering, constraints, sparsity patterns
-//   biot_assembly.cc       the poroelastic system (and the plastic stress at quadrature points)
+//   biot_assembly.cc       the poroelastic system
 //   biot_linear_solver.cc  MUMPS direct solve; FGMRES with the block AMG preconditioner
-//   biot_plasticity.cc     Mohr-Coulomb iterations (initial stress, Newton), load-step cutting
+//   biot_plasticity.cc     Mohr-Coulomb return and linearisation at a quadrature point, the
+//                          iterations (initial stress, Newton), load-step cutting
 //   biot_locate.cc         points to cells and to boundary faces, over all ranks
 //   biot_interface.cc      point forces, interface data point by point, boundary flux density
 //   biot_postprocess.cc    field samples, boundary flux and force, error norms, plastic points
@@ -150,6 +151,16 @@ inline MohrCoulombProperties mohr_coulomb_properties(const MaterialParameters& m
   return m;
 }
 
+/// What the plastic strain at one quadrature point puts into the system (plastic_contribution).
+struct PlasticContribution {
+  /// Stress on the right-hand side (Pa, tension positive): tau = C : eps_p, or under Newton at a
+  /// yielding point tau_N = D eps_k + sigma'_0 - sigma'(eps_k).
+  Voigt stress{{0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+  /// Newton at a yielding point: the consistent tangent D takes the place of C in the matrix.
+  bool consistent_tangent = false;
+  VoigtMatrix tangent{};
+};
+
 }  // namespace detail
 
 template <int dim>
@@ -223,6 +234,9 @@ struct BiotSolver<dim>::Impl {
   void setup_constraints();
   /// u = 0 in one component at three outer points (BoundaryConditions::pin_rigid_body_modes).
   void pin_rigid_body_modes();
+  /// The system matrix (and the iterative solver's block preconditioner matrix) on the sparsity
+  /// pattern of the current constraints; releases the factorisation or AMG built on the old one.
+  void reinit_matrices();
 
   // biot_assembly.cc
   void assemble(double c_storage, double c_coupling, double c_flow);
@@ -232,6 +246,14 @@ struct BiotSolver<dim>::Impl {
   void initialize_elasticity_amg();
 
   // biot_plasticity.cc
+  /// The return at quadrature point `point` (cell-major index into tau_committed) for the strain
+  /// eps_k of the iterate, with the Lame constants there, the Mohr-Coulomb constants and the
+  /// effective in-situ stress: updates tau_iter[point] and gives the point's share of assemble(),
+  /// with the consistent tangent under Newton.
+  detail::PlasticContribution plastic_contribution(std::size_t point, const Voigt& eps_k,
+                                                   double lambda, double shear,
+                                                   const MohrCoulombProperties& mc,
+                                                   const Voigt& s0_eff, bool newton);
   void step_fixed_point(double c_storage, double c_coupling, double c_flow);
   void step_newton(double c_storage, double c_coupling, double c_flow);
 
