@@ -27,6 +27,27 @@
 
 namespace sandbridge::testing {
 
+/// The cut-down consolidation case the resume and checkpoint tests share (the `--set` values on
+/// cases/dem-box-consolidation): 200 grains in a 7 mm box consolidated to 5 %, then bonded
+/// (random bond radii) and held for 3000 steps, in which a few bonds break. About 10,000 steps,
+/// 2-3 s. The callers add their checkpoint interval.
+inline std::vector<std::string> bonded_consolidation_sets() {
+  return {"Sample/number of particles=200",
+          "Sample/box size=0.007",
+          "Consolidation/target stress z=3e5",
+          "Equilibrium/stress tolerance=0.05",
+          "Equilibrium/unbalanced force tolerance=0.05",
+          "Hold/steps=3000",
+          "Hold/bond the sample=true",
+          "Parallel bond/normal stiffness=2e12",
+          "Parallel bond/shear stiffness=2e12",
+          "Parallel bond/normal strength=1e6",
+          "Parallel bond/shear strength=1e6",
+          "Parallel bond/radius multiplier min=0.5",
+          "Parallel bond/radius multiplier max=1",
+          "Parallel bond/gap tolerance=1e-5"};
+}
+
 /// The arguments as one shell line, each in single quotes.
 inline std::string shell_words(const std::vector<std::string>& args) {
   std::string line;

@@ -40,25 +40,11 @@ using sandbridge::testing::summary_results;
 
 constexpr long kInterval = 2000;  // steps between checkpoints
 
-// The case of test_resume.cc (200 grains consolidated, bonded and held for 3000 steps, about
-// 10,000 steps in 2-3 s), its checkpoints by steps so that where they fall does not depend on
-// the machine's speed.
+// The case of test_resume.cc, its checkpoints by steps so that where they fall does not depend
+// on the machine's speed.
 std::vector<std::string> case_arguments(bool checkpoints) {
-  std::vector<std::string> sets = {"Sample/number of particles=200",
-                                   "Sample/box size=0.007",
-                                   "Consolidation/target stress z=3e5",
-                                   "Equilibrium/stress tolerance=0.05",
-                                   "Equilibrium/unbalanced force tolerance=0.05",
-                                   "Hold/steps=3000",
-                                   "Hold/bond the sample=true",
-                                   "Parallel bond/normal stiffness=2e12",
-                                   "Parallel bond/shear stiffness=2e12",
-                                   "Parallel bond/normal strength=1e6",
-                                   "Parallel bond/shear strength=1e6",
-                                   "Parallel bond/radius multiplier min=0.5",
-                                   "Parallel bond/radius multiplier max=1",
-                                   "Parallel bond/gap tolerance=1e-5",
-                                   "Checkpoint/interval seconds=0"};
+  std::vector<std::string> sets = sandbridge::testing::bonded_consolidation_sets();
+  sets.push_back("Checkpoint/interval seconds=0");
   sets.push_back("Checkpoint/interval steps=" + std::to_string(checkpoints ? kInterval : 0));
   return sandbridge::testing::run_case_arguments("dem-box-consolidation/dem-box-consolidation.prm",
                                                  sets);

@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <vector>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -36,25 +37,11 @@ using Result = sandbridge::testing::CliResult;
 
 constexpr double kCheckpointSeconds = 0.3;
 
-// The consolidation case, cut down: 200 grains in a 7 mm box consolidated to 5 %, then bonded
-// (random bond radii) and held for 3000 steps, in which a few bonds break; a checkpoint every
-// 0.3 s of wall-clock time. About 10,000 steps, 2-3 s.
+// The shared cut-down consolidation case (kill_and_resume.h) with a checkpoint every 0.3 s of
+// wall-clock time.
 std::string case_arguments() {
-  const std::string sets[] = {"Sample/number of particles=200",
-                              "Sample/box size=0.007",
-                              "Consolidation/target stress z=3e5",
-                              "Equilibrium/stress tolerance=0.05",
-                              "Equilibrium/unbalanced force tolerance=0.05",
-                              "Hold/steps=3000",
-                              "Hold/bond the sample=true",
-                              "Parallel bond/normal stiffness=2e12",
-                              "Parallel bond/shear stiffness=2e12",
-                              "Parallel bond/normal strength=1e6",
-                              "Parallel bond/shear strength=1e6",
-                              "Parallel bond/radius multiplier min=0.5",
-                              "Parallel bond/radius multiplier max=1",
-                              "Parallel bond/gap tolerance=1e-5",
-                              "Checkpoint/interval seconds=" + std::to_string(kCheckpointSeconds)};
+  std::vector<std::string> sets = sandbridge::testing::bonded_consolidation_sets();
+  sets.push_back("Checkpoint/interval seconds=" + std::to_string(kCheckpointSeconds));
   std::string args = std::string(SANDBRIDGE_SOURCE_DIR) +
                      "/cases/dem-box-consolidation/dem-box-consolidation.prm --quiet";
   for (const auto& s : sets)
