@@ -10,6 +10,20 @@
 
 using namespace sandbridge::bridge;
 
+namespace {
+
+/// A profile sampled at the centres of the rings between `edges`, with its ring widths.
+Profile rings_at(const std::vector<double>& edges) {
+  Profile p;
+  for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
+    p.r.push_back(0.5 * (edges[k] + edges[k + 1]));
+    p.width.push_back(edges[k + 1] - edges[k]);
+  }
+  return p;
+}
+
+}  // namespace
+
 TEST(WellboreProfile, GradedRingsSpanTheProfileAndGrowByTheirRatio) {
   const std::vector<double> uniform = ring_edges(0.008, 0.080, 18, 1.0);
   ASSERT_EQ(uniform.size(), 19u);
@@ -30,13 +44,9 @@ TEST(WellboreProfile, PeakRadiusIsTheVertexOfTheParabolaAtUnevenRadii) {
   // sigma_theta = 50 MPa - 4e11 (r - 11.3 mm)^2 sampled at the centres of graded rings: the
   // parabola through the peak ring and its neighbours is this one, so its vertex is exact.
   const std::vector<double> edges = ring_edges(0.008, 0.040, 10, 1.25);
-  Profile p;
-  for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
-    const double r = 0.5 * (edges[k] + edges[k + 1]);
-    p.r.push_back(r);
-    p.width.push_back(edges[k + 1] - edges[k]);
+  Profile p = rings_at(edges);
+  for (const double r : p.r)
     p.sigma_theta.push_back(50e6 - 4e11 * (r - 0.0113) * (r - 0.0113));
-  }
   EXPECT_NEAR(peak_radius(p), 0.0113, 1e-12);
   // The vertex formula for equal spacing, with the spacing outside the peak, misses it on these
   // radii by more than a tenth of a millimetre: graded rings need the uneven form.
@@ -56,11 +66,8 @@ TEST(WellboreProfile, EnvelopeRadiusInterpolatesTheYieldExcessAndHalfTheLocalSpa
   const double q = std::pow(std::tan(0.25 * M_PI + 0.5 * phi), 2);
   const double c0 = 2.0 * c * std::sqrt(q);
   const std::vector<double> edges = ring_edges(0.008, 0.040, 8, 1.3);
-  Profile p;
-  for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
-    const double r = 0.5 * (edges[k] + edges[k + 1]);
-    p.r.push_back(r);
-    p.width.push_back(edges[k + 1] - edges[k]);
+  Profile p = rings_at(edges);
+  for (const double r : p.r) {
     p.sigma_r.push_back(5e6);
     p.sigma_theta.push_back(q * 5e6 + c0 - 1e9 * (r - 0.012));
   }
